@@ -1,0 +1,4 @@
+//! A BehaviorTree.CPP v4 compatible behaviour-tree engine.
+
+pub mod script;
+pub mod value;

@@ -1,0 +1,4 @@
+//! The hardware boundary: observation and command types, the `Robot` trait,
+//! units and frames. Every backend (the simulator, ROS 2) implements it, and
+//! nothing above this crate knows which backend it is talking to.
+#![warn(missing_docs)]
