@@ -1,3 +1,29 @@
 //! Where to go: the tactile voxel map, zig-zag coverage, push and re-push
-//! poses, bimanual grasp synthesis and collision queries.
+//! poses, bimanual grasp synthesis and collision queries, after paper 003
+//! (Tactile Hide-and-Seek, section III-B). Pure geometry on nalgebra and
+//! parry3d: no simulator, no behaviour tree.
 #![warn(missing_docs)]
+
+mod arm_region;
+mod collision;
+mod config;
+mod coverage;
+mod error;
+mod grid;
+mod hand_sweep;
+mod objects;
+mod ray_traversal;
+mod tactile_frame;
+mod voxel_map;
+
+pub use arm_region::{Arm, ArmRegion};
+pub use collision::{CollisionRegion, HandShape};
+pub use config::{GraspConfig, HandConfig, MapConfig, PlanningConfig, PushConfig, ZigzagConfig};
+pub use coverage::Coverage;
+pub use error::PlanningError;
+pub use grid::{VoxelGrid, VoxelIndex};
+pub use hand_sweep::sweep_box;
+pub use objects::{LabelledObject, ObjectBounds, ObjectId, ObjectLabel};
+pub use ray_traversal::traverse_segment;
+pub use tactile_frame::{HandSweep, ProximityRay, TactileFrame};
+pub use voxel_map::{IntegrationStats, VoxelMap, VoxelState};
