@@ -242,10 +242,11 @@ impl PortType {
             (_, Value::Empty) => Ok(Value::Empty),
             (_, Value::Str(s)) if !matches!(self, PortType::String) => self.parse(s),
             (PortType::String, Value::Str(_)) => Ok(value.clone()),
-            (PortType::String, v) => Err(format!(
+            (PortType::String, Value::Custom(c)) => Err(format!(
                 "a {} cannot be stored in a std::string entry",
-                v.type_name()
+                c.type_name
             )),
+            (PortType::String, v) => Ok(Value::from(v.to_string())),
             (PortType::Bool, Value::Bool(_)) => Ok(value.clone()),
             (PortType::Bool, v) => match v.as_f64() {
                 Some(x) if x == 0.0 || x == 1.0 => Ok(Value::Bool(x == 1.0)),
@@ -255,12 +256,13 @@ impl PortType {
                 let x = v
                     .as_f64()
                     .ok_or_else(|| format!("a {} is not a number", v.type_name()))?;
-                let lower = if *self == PortType::UInt { 0.0 } else { -9.2e18 };
+                let lower = if *self == PortType::UInt {
+                    0.0
+                } else {
+                    -9.2e18
+                };
                 if x.fract() != 0.0 || !(lower..=9.2e18).contains(&x) {
-                    return Err(format!(
-                        "{v} does not fit an {} without loss",
-                        self.name()
-                    ));
+                    return Err(format!("{v} does not fit an {} without loss", self.name()));
                 }
                 match v {
                     Value::Int(i) => Ok(Value::Int(*i)),
@@ -415,10 +417,16 @@ mod tests {
 
     #[test]
     fn numbers_coerce_only_without_loss() {
-        assert_eq!(PortType::Int.coerce(&Value::Double(3.0)).unwrap(), Value::Int(3));
+        assert_eq!(
+            PortType::Int.coerce(&Value::Double(3.0)).unwrap(),
+            Value::Int(3)
+        );
         assert!(PortType::Int.coerce(&Value::Double(3.5)).is_err());
         assert!(PortType::UInt.coerce(&Value::Int(-3)).is_err());
-        assert!(PortType::String.coerce(&Value::Int(3)).is_err());
+        assert_eq!(
+            PortType::String.coerce(&Value::Int(3)).unwrap(),
+            Value::str("3")
+        );
         assert_eq!(u32::from_value(&Value::str("7")).unwrap(), 7);
     }
 }
