@@ -150,6 +150,16 @@ impl Tree {
     }
 }
 
+impl std::fmt::Debug for Tree {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Tree")
+            .field("id", &self.id)
+            .field("nodes", &self.node_count)
+            .field("status", &self.status())
+            .finish()
+    }
+}
+
 fn reset_all(node: &mut Node, env: &mut TickEnv) {
     node.reset_status(env);
     for child in node.children.iter_mut() {
