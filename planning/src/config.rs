@@ -100,8 +100,9 @@ pub struct ZigzagConfig {
     /// Gap between the hand's bottom and the table while sweeping ("just
     /// above the table").
     pub sweep_clearance_m: f64,
-    /// Extra gap between the hand's bottom and a collision region's top
-    /// (which already includes `map.collision_margin_m`) when passing over.
+    /// Extra gap between the hand and a collision region (which already
+    /// includes `map.collision_margin_m`) when passing over or beside it;
+    /// must be positive so that a planned path never touches a region.
     pub lift_clearance_m: f64,
     /// Steepest rise over run of a lift or descent; with the cosine ramp the
     /// steepest point is pi/2 times the mean slope.
@@ -373,7 +374,7 @@ impl ZigzagConfig {
             "[0, 0.9)",
         )?;
         non_negative("zigzag.sweep_clearance_m", self.sweep_clearance_m)?;
-        non_negative("zigzag.lift_clearance_m", self.lift_clearance_m)?;
+        positive("zigzag.lift_clearance_m", self.lift_clearance_m)?;
         check(
             "zigzag.max_ramp_slope",
             self.max_ramp_slope,

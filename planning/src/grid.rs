@@ -125,7 +125,7 @@ impl VoxelGrid {
         let hi = ((hi_m - o) / self.voxel_size_m - 0.5)
             .floor()
             .min(self.dims[axis] as f64 - 1.0);
-        if !(lo <= hi) {
+        if lo.is_nan() || hi.is_nan() || lo > hi {
             return (1, 0);
         }
         (lo as usize, hi as usize)

@@ -7,14 +7,19 @@
 mod arm_region;
 mod collision;
 mod config;
+mod connector;
 mod coverage;
 mod error;
 mod grid;
 mod hand_sweep;
+mod keep_out;
+mod lift_profile;
 mod objects;
 mod ray_traversal;
+mod search;
 mod tactile_frame;
 mod voxel_map;
+mod zigzag;
 
 pub use arm_region::{Arm, ArmRegion};
 pub use collision::{CollisionRegion, HandShape};
@@ -25,5 +30,7 @@ pub use grid::{VoxelGrid, VoxelIndex};
 pub use hand_sweep::sweep_box;
 pub use objects::{LabelledObject, ObjectBounds, ObjectId, ObjectLabel};
 pub use ray_traversal::traverse_segment;
+pub use search::{ArmSearch, BimanualSearch, BimanualStatus, SearchStatus};
 pub use tactile_frame::{HandSweep, ProximityRay, TactileFrame};
 pub use voxel_map::{IntegrationStats, VoxelMap, VoxelState};
+pub use zigzag::{lane_layout, plan_zigzag, LaneLayout, PathPoint, ZigzagPlan};

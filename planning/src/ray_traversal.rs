@@ -37,7 +37,7 @@ pub fn traverse_segment(
             t1 = t1.min(hi);
         }
     }
-    if !(t0 < t1) {
+    if t0.is_nan() || t1.is_nan() || t0 >= t1 {
         return;
     }
     let mut v = [0i64; 3];

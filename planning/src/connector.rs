@@ -1,0 +1,96 @@
+//! The move from wherever the hand is (after a push, after taking over the
+//! other arm's lanes) back onto its search path: step sideways out of any
+//! collision region's clearance zone it stands in, rise to a height that
+//! clears every region on the way, cross, and come down onto the path.
+
+use nalgebra::{Point2, Point3};
+
+use crate::lift_profile::{clear_height_m, grown_footprint, segment_in_rect, Footprint};
+use crate::{CollisionRegion, PathPoint, ZigzagConfig};
+
+/// A connecting move and how many of its first waypoints make up the exit
+/// step (0 if none). The exit step starts inside a clearance zone and only
+/// moves out of it, so it is left out of the collision check; the rest,
+/// from the last exit waypoint on, is checked.
+pub(crate) struct Connector {
+    pub waypoints: Vec<PathPoint>,
+    pub exit_points: usize,
+}
+
+/// The connecting move from `from` to `to`.
+pub(crate) fn connect(
+    from: &Point3<f64>,
+    to: &Point3<f64>,
+    hand: &Footprint,
+    regions: &[CollisionRegion],
+    cfg: &ZigzagConfig,
+) -> Connector {
+    let mut corners = vec![*from];
+    // 1. Step sideways out of every clearance zone the hand is low inside.
+    let mut exit = *from;
+    for r in regions {
+        let (lo, hi) = grown_footprint(r, hand, cfg);
+        let inside = exit.x > lo.x && exit.x < hi.x && exit.y > lo.y && exit.y < hi.y;
+        if inside && exit.z < clear_height_m(r, hand, cfg) {
+            let moves = [
+                (lo.x - exit.x, 0.0),
+                (hi.x - exit.x, 0.0),
+                (0.0, lo.y - exit.y),
+                (0.0, hi.y - exit.y),
+            ];
+            let (dx, dy) = moves
+                .into_iter()
+                .min_by(|a, b| (a.0.abs() + a.1.abs()).total_cmp(&(b.0.abs() + b.1.abs())))
+                .unwrap_or((0.0, 0.0));
+            let nudge = 1e-6;
+            exit.x += dx + dx.signum() * nudge;
+            exit.y += dy + dy.signum() * nudge;
+        }
+    }
+    let has_exit = exit != *from;
+    if has_exit {
+        corners.push(exit);
+    }
+    // 2. A crossing height that clears every region the crossing passes.
+    let (a, b) = (Point2::new(exit.x, exit.y), Point2::new(to.x, to.y));
+    let mut z = exit.z.max(to.z);
+    for r in regions {
+        let (lo, hi) = grown_footprint(r, hand, cfg);
+        if segment_in_rect(&a, &b, &lo, &hi).is_some() {
+            z = z.max(clear_height_m(r, hand, cfg));
+        }
+    }
+    for p in [
+        Point3::new(exit.x, exit.y, z),
+        Point3::new(to.x, to.y, z),
+        *to,
+    ] {
+        if (p - corners[corners.len() - 1]).norm() > 1e-12 {
+            corners.push(p);
+        }
+    }
+    // 3. Waypoints no further apart than the sweep's.
+    let mut waypoints = vec![PathPoint {
+        position_m: corners[0],
+        lane_s_m: None,
+    }];
+    let mut exit_points = 0;
+    for (i, w) in corners.windows(2).enumerate() {
+        let n = ((w[1] - w[0]).norm() / cfg.waypoint_spacing_m)
+            .ceil()
+            .max(1.0) as usize;
+        for k in 1..=n {
+            waypoints.push(PathPoint {
+                position_m: w[0] + (w[1] - w[0]) * (k as f64 / n as f64),
+                lane_s_m: None,
+            });
+        }
+        if i == 0 && has_exit {
+            exit_points = waypoints.len();
+        }
+    }
+    Connector {
+        waypoints,
+        exit_points,
+    }
+}

@@ -1,0 +1,408 @@
+//! The search state of each arm and of the pair: which waypoint is next,
+//! how far along the lanes the hand has got, re-planning after a push or a
+//! new collision region, handing the rest of a stopped arm's lanes to the
+//! other arm, and the verdict (done, or not found with the coverage
+//! reached).
+
+use nalgebra::{Isometry3, Point2, Point3, UnitQuaternion, Vector3};
+use serde::{Deserialize, Serialize};
+
+use crate::connector::connect;
+use crate::keep_out::route_around;
+use crate::lift_profile::{arc_lengths, Footprint, LiftProfile};
+use crate::zigzag::{
+    arm_yaw, check_path, footprint, lane_layout, lane_polyline, sample_path, sweep_z,
+};
+use crate::{
+    Arm, CollisionRegion, Coverage, HandShape, PathPoint, PlanningConfig, PlanningError, VoxelMap,
+};
+
+/// Where one arm's search stands.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "status")]
+pub enum SearchStatus {
+    /// Still sweeping.
+    Exploring {
+        /// Coverage of the regions this arm is responsible for.
+        coverage: Coverage,
+    },
+    /// The regions this arm is responsible for are covered (at least
+    /// `coverage_done_fraction`).
+    Done {
+        /// Coverage reached.
+        coverage: Coverage,
+    },
+    /// The path is finished but coverage stayed below
+    /// `coverage_done_fraction` (voxels the hand cannot reach).
+    Exhausted {
+        /// Coverage reached.
+        coverage: Coverage,
+    },
+    /// The arm was stopped.
+    Stopped {
+        /// Coverage reached.
+        coverage: Coverage,
+    },
+}
+
+impl SearchStatus {
+    /// Whether the arm will sweep no further.
+    pub fn is_finished(&self) -> bool {
+        !matches!(self, SearchStatus::Exploring { .. })
+    }
+}
+
+/// The search of both arms together.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", tag = "status")]
+pub enum BimanualStatus {
+    /// At least one arm is still sweeping.
+    Searching,
+    /// Both arms have finished and the target was not found.
+    NotFound {
+        /// Coverage of the left region.
+        left: Coverage,
+        /// Coverage of the right region.
+        right: Coverage,
+    },
+}
+
+/// One arm's search.
+#[derive(Debug, Clone)]
+pub struct ArmSearch {
+    arm: Arm,
+    cfg: PlanningConfig,
+    hand: HandShape,
+    rotation: UnitQuaternion<f64>,
+    footprint: Footprint,
+    sweep_z_m: f64,
+    /// The lanes still to sweep, flat, with their arc lengths.
+    work: Vec<Point2<f64>>,
+    work_s: Vec<f64>,
+    /// Columns this arm must never enter (the other arm's stopped hand).
+    keep_outs: Vec<CollisionRegion>,
+    waypoints: Vec<PathPoint>,
+    cursor: usize,
+    progress_s: f64,
+    stopped: bool,
+    responsible: Vec<Arm>,
+}
+
+impl ArmSearch {
+    /// A fresh search of `arm`'s region, lifted over the map's current
+    /// collision regions.
+    pub fn new(map: &VoxelMap, arm: Arm, cfg: &PlanningConfig) -> Result<Self, PlanningError> {
+        cfg.validate()?;
+        let region = map.arm_region(arm);
+        let hand = HandShape::from_config(&cfg.hand);
+        let yaw = arm_yaw(arm, cfg);
+        let work = lane_polyline(&lane_layout(&region, cfg));
+        let work_s = arc_lengths(&work);
+        let mut s = Self {
+            arm,
+            cfg: cfg.clone(),
+            hand,
+            rotation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
+            footprint: footprint(&hand, yaw),
+            sweep_z_m: sweep_z(&region, &hand, cfg),
+            work,
+            work_s,
+            keep_outs: Vec::new(),
+            waypoints: Vec::new(),
+            cursor: 0,
+            progress_s: 0.0,
+            stopped: false,
+            responsible: vec![arm],
+        };
+        s.waypoints = s.lane_path(&map.collision_regions())?;
+        Ok(s)
+    }
+
+    /// Which arm.
+    pub fn arm(&self) -> Arm {
+        self.arm
+    }
+
+    /// The hand's orientation while searching.
+    pub fn hand_rotation(&self) -> UnitQuaternion<f64> {
+        self.rotation
+    }
+
+    /// The current path.
+    pub fn waypoints(&self) -> &[PathPoint] {
+        &self.waypoints
+    }
+
+    /// The next waypoint to reach, as a hand pose (`None` when finished or
+    /// stopped).
+    pub fn next_pose(&self) -> Option<Isometry3<f64>> {
+        if self.stopped {
+            return None;
+        }
+        self.waypoints
+            .get(self.cursor)
+            .map(|w| Isometry3::from_parts(w.position_m.coords.into(), self.rotation))
+    }
+
+    /// Marks the next waypoint as reached.
+    pub fn advance(&mut self) {
+        if let Some(w) = self.waypoints.get(self.cursor) {
+            if let Some(s) = w.lane_s_m {
+                self.progress_s = self.progress_s.max(s);
+            }
+            self.cursor += 1;
+        }
+    }
+
+    /// How far along the lanes the hand has got, metres of lane.
+    pub fn progress_m(&self) -> f64 {
+        self.progress_s
+    }
+
+    /// Stops the arm (another arm found the target, or it is handed over).
+    pub fn stop(&mut self) {
+        self.stopped = true;
+    }
+
+    /// Re-plans the rest of the lanes from where the hand is now: after a
+    /// push (the object moved and the map changed) or after new collision
+    /// regions. The new path starts with a connecting move from `hand_m`
+    /// back onto the lanes where the hand left them.
+    pub fn replan(
+        &mut self,
+        hand_m: &Point3<f64>,
+        regions: &[CollisionRegion],
+    ) -> Result<(), PlanningError> {
+        if !hand_m.iter().all(|x| x.is_finite()) {
+            return Err(PlanningError::NonFinite {
+                what: "replan hand position".into(),
+            });
+        }
+        let lanes = self.lane_path(regions)?;
+        let Some(first) = lanes.first() else {
+            self.waypoints = Vec::new();
+            self.cursor = 0;
+            return Ok(());
+        };
+        let c = connect(
+            hand_m,
+            &first.position_m,
+            &self.footprint,
+            regions,
+            &self.cfg.zigzag,
+        );
+        let checked_from = c.exit_points.saturating_sub(1);
+        let mut all_regions = regions.to_vec();
+        all_regions.extend(self.keep_outs.iter().copied());
+        check_path(
+            &self.hand,
+            &self.rotation,
+            &c.waypoints[checked_from..],
+            &all_regions,
+            "connecting move",
+        )?;
+        let mut path = c.waypoints;
+        path.extend(lanes.into_iter().skip(1));
+        self.waypoints = path;
+        self.cursor = 0;
+        Ok(())
+    }
+
+    /// The lanes not yet swept, flat.
+    fn remaining_work(&self) -> Vec<Point2<f64>> {
+        let s = self.progress_s;
+        let mut out = Vec::new();
+        for i in 0..self.work.len() {
+            if self.work_s[i] > s {
+                if out.is_empty() && i > 0 {
+                    let len = self.work_s[i] - self.work_s[i - 1];
+                    let t = ((s - self.work_s[i - 1]) / len).clamp(0.0, 1.0);
+                    out.push(self.work[i - 1] + (self.work[i] - self.work[i - 1]) * t);
+                }
+                out.push(self.work[i]);
+            }
+        }
+        if out.is_empty() {
+            if let Some(last) = self.work.last() {
+                if s <= *self.work_s.last().unwrap_or(&0.0) {
+                    out.push(*last);
+                }
+            }
+        }
+        out
+    }
+
+    /// The remaining lanes from the current progress, sampled and lifted.
+    fn lane_path(&self, regions: &[CollisionRegion]) -> Result<Vec<PathPoint>, PlanningError> {
+        let poly = self.remaining_work();
+        if poly.is_empty() {
+            return Ok(Vec::new());
+        }
+        let lane_s: Vec<f64> = arc_lengths(&poly)
+            .iter()
+            .map(|s| s + self.progress_s)
+            .collect();
+        let profile = LiftProfile::new(
+            &poly,
+            self.sweep_z_m,
+            &self.footprint,
+            regions,
+            &self.cfg.zigzag,
+        );
+        let path = sample_path(
+            &poly,
+            Some(&lane_s),
+            &profile,
+            self.cfg.zigzag.waypoint_spacing_m,
+        );
+        let mut all_regions = regions.to_vec();
+        all_regions.extend(self.keep_outs.iter().copied());
+        check_path(
+            &self.hand,
+            &self.rotation,
+            &path,
+            &all_regions,
+            "zig-zag path",
+        )?;
+        Ok(path)
+    }
+
+    /// Takes over `other`'s remaining lanes after `other` stopped with its
+    /// hand at `other_hand`: `other` is stopped, its hand (grown by the
+    /// collision margin, up to 2 m above the table for the arm above it)
+    /// becomes a keep-out that this arm's lanes go round, and this arm's
+    /// path continues from `hand_m` through its own remaining lanes and then
+    /// the other's.
+    pub fn take_over(
+        &mut self,
+        other: &mut ArmSearch,
+        other_hand: &Isometry3<f64>,
+        hand_m: &Point3<f64>,
+        map: &VoxelMap,
+    ) -> Result<(), PlanningError> {
+        if other.arm == self.arm {
+            return Err(PlanningError::InvalidInput {
+                what: "take_over other arm".into(),
+                value: format!("{:?}", other.arm),
+                range: "the other arm",
+            });
+        }
+        let t = other_hand.translation.vector;
+        if !t.iter().all(|x| x.is_finite()) {
+            return Err(PlanningError::NonFinite {
+                what: "take_over other hand pose".into(),
+            });
+        }
+        other.stop();
+        let m = map.collision_margin_m();
+        let fp = footprint(&other.hand, other_hand.rotation.euler_angles().2);
+        let table = map.grid().origin_m().z;
+        let keep_out = CollisionRegion {
+            min_m: Point3::new(t.x - fp.half_x_m - m, t.y - fp.half_y_m - m, table),
+            max_m: Point3::new(t.x + fp.half_x_m + m, t.y + fp.half_y_m + m, table + 2.0),
+            object: None,
+        };
+        let mut work = self.remaining_work();
+        work.extend(other.remaining_work());
+        let g = &self.footprint;
+        let c = 2.0 * self.cfg.zigzag.lift_clearance_m;
+        let lo = Point2::new(
+            keep_out.min_m.x - g.half_x_m - c,
+            keep_out.min_m.y - g.half_y_m - c,
+        );
+        let hi = Point2::new(
+            keep_out.max_m.x + g.half_x_m + c,
+            keep_out.max_m.y + g.half_y_m + c,
+        );
+        self.work = route_around(&work, &lo, &hi);
+        self.work_s = arc_lengths(&self.work);
+        self.progress_s = 0.0;
+        self.keep_outs.push(keep_out);
+        self.responsible.push(other.arm);
+        self.replan(hand_m, &map.collision_regions())
+    }
+
+    /// Coverage of every region this arm is responsible for.
+    pub fn coverage(&self, map: &VoxelMap) -> Coverage {
+        let mut c = Coverage {
+            explored: 0,
+            total: 0,
+        };
+        for arm in &self.responsible {
+            let a = map.coverage(*arm);
+            c.explored += a.explored;
+            c.total += a.total;
+        }
+        c
+    }
+
+    /// Where this arm's search stands.
+    pub fn status(&self, map: &VoxelMap) -> SearchStatus {
+        let coverage = self.coverage(map);
+        if self.stopped {
+            SearchStatus::Stopped { coverage }
+        } else if coverage.fraction() >= self.cfg.zigzag.coverage_done_fraction {
+            SearchStatus::Done { coverage }
+        } else if self.cursor >= self.waypoints.len() {
+            SearchStatus::Exhausted { coverage }
+        } else {
+            SearchStatus::Exploring { coverage }
+        }
+    }
+}
+
+/// Both arms' searches.
+#[derive(Debug, Clone)]
+pub struct BimanualSearch {
+    /// The left arm's search.
+    pub left: ArmSearch,
+    /// The right arm's search.
+    pub right: ArmSearch,
+}
+
+impl BimanualSearch {
+    /// Fresh searches of both regions.
+    pub fn new(map: &VoxelMap, cfg: &PlanningConfig) -> Result<Self, PlanningError> {
+        Ok(Self {
+            left: ArmSearch::new(map, Arm::Left, cfg)?,
+            right: ArmSearch::new(map, Arm::Right, cfg)?,
+        })
+    }
+
+    /// One arm's search.
+    pub fn arm_mut(&mut self, arm: Arm) -> &mut ArmSearch {
+        match arm {
+            Arm::Left => &mut self.left,
+            Arm::Right => &mut self.right,
+        }
+    }
+
+    /// Stops `stopped` (hand at `stopped_hand`) and gives the rest of its
+    /// lanes to the other arm, whose hand is at `active_hand_m`.
+    pub fn hand_over(
+        &mut self,
+        stopped: Arm,
+        stopped_hand: &Isometry3<f64>,
+        active_hand_m: &Point3<f64>,
+        map: &VoxelMap,
+    ) -> Result<(), PlanningError> {
+        let (active, passive) = match stopped {
+            Arm::Left => (&mut self.right, &mut self.left),
+            Arm::Right => (&mut self.left, &mut self.right),
+        };
+        active.take_over(passive, stopped_hand, active_hand_m, map)
+    }
+
+    /// `NotFound` with both regions' coverage once neither arm sweeps any
+    /// more (the caller stops the search itself when the target is found).
+    pub fn status(&self, map: &VoxelMap) -> BimanualStatus {
+        if self.left.status(map).is_finished() && self.right.status(map).is_finished() {
+            BimanualStatus::NotFound {
+                left: map.coverage(Arm::Left),
+                right: map.coverage(Arm::Right),
+            }
+        } else {
+            BimanualStatus::Searching
+        }
+    }
+}
