@@ -17,6 +17,27 @@ use crate::tree::value::Value;
 /// (the statements are shared). Evaluating a script whose literals and
 /// variables are numbers and booleans does not allocate.
 ///
+/// The language and its rules are BT.CPP 4.x's:
+///
+/// - Statements are separated by `;` (any number). Literals: integers
+///   (`42`, `0x2A`), reals (`4.2`, `4e2`), single-quoted strings without
+///   escapes, `true` and `false` (which are the reals 1.0 and 0.0). Names
+///   are `[A-Za-z_@][A-Za-z0-9_]*`; an enum name wins over a blackboard key.
+/// - Operators, loosest first: assignment `:= = += -= *= /=`, ternary
+///   `? :`, `||`, `&&`, comparisons (chained: `a < b < c`), `| ^`, `&`,
+///   `+ - ..`, `* /`, prefix `- ! ~`. There are no `and`/`or`/`not` words.
+/// - Every computed number is a real: `5 / 2` is 2.5, comparisons and logic
+///   give 1.0 or 0.0, dividing by zero is an infinity, not an error. `&&`
+///   and `||` evaluate both sides.
+/// - `:=` creates a missing entry; `=` and the compound operators need it to
+///   exist. An entry that holds a value keeps its type (`x := 3; x := 4.5`
+///   is an error); a string written to a number entry is read as a number.
+/// - Runtime errors: a missing variable, an empty operand, types an operator
+///   does not take (`'a' - 1`; `'abc' < 1`, as a string meeting a number
+///   must read as one), a non-integer operand of a bitwise operator, an
+///   integer other than 0 or 1 in `&&`/`||`, and writes the entry's type
+///   refuses.
+///
 /// ```
 /// use handsight_behaviors::tree::script::Script;
 /// let script = Script::parse("x := 3; y := x * 2; y > 5").unwrap();
