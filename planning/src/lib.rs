@@ -10,13 +10,18 @@ mod config;
 mod connector;
 mod coverage;
 mod error;
+mod grasp_synthesis;
 mod grid;
 mod hand_sweep;
 mod keep_out;
 mod lift_profile;
+mod map_export;
 mod objects;
+mod push;
 mod ray_traversal;
+mod repush;
 mod search;
+mod svg;
 mod tactile_frame;
 mod voxel_map;
 mod zigzag;
@@ -26,10 +31,18 @@ pub use collision::{CollisionRegion, HandShape};
 pub use config::{GraspConfig, HandConfig, MapConfig, PlanningConfig, PushConfig, ZigzagConfig};
 pub use coverage::Coverage;
 pub use error::PlanningError;
+pub use grasp_synthesis::{
+    synthesize_bimanual_grasp, BimanualGrasp, GraspRejections, GraspSynthesis, HandGrasp,
+};
 pub use grid::{VoxelGrid, VoxelIndex};
 pub use hand_sweep::sweep_box;
+pub use map_export::{MapSnapshot, ObjectRecord, RegionRecord, VoxelRecord};
 pub use objects::{LabelledObject, ObjectBounds, ObjectId, ObjectLabel};
+pub use push::{
+    contact_normal, estimate_object_centre, plan_push, push_normal, NormalSource, PushPlan,
+};
 pub use ray_traversal::traverse_segment;
+pub use repush::{RepushOutcome, RepushPlan, RepushPlanner};
 pub use search::{ArmSearch, BimanualSearch, BimanualStatus, SearchStatus};
 pub use tactile_frame::{HandSweep, ProximityRay, TactileFrame};
 pub use voxel_map::{IntegrationStats, VoxelMap, VoxelState};

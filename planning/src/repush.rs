@@ -1,0 +1,201 @@
+//! Re-pushes (paper 003, III-B b): when the classifier is not confident,
+//! up to three more pushes, each after translating the hand tangentially
+//! around the estimated object centre, pushing along the new normal.
+//!
+//! Each re-push comes from a new side: the sides tried are the first push's
+//! side turned by `+a, -a, +2a, -2a, ...` (`a = repush_angle_rad`, up to
+//! half a turn), skipping any within `a / 2` of a side already used. The
+//! hand backs off by `repush_standoff_m`, moves round on a circle about the
+//! centre (keeping its orientation: a pure translation), then pushes in
+//! over the standoff plus `push_distance_m`. A side whose back-off, arc or
+//! push would touch a known collision region (checked with parry) or leave
+//! the allowed area is skipped.
+
+use std::f64::consts::PI;
+
+use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
+
+use crate::{CollisionRegion, HandShape, NormalSource, PlanningError, PushConfig, PushPlan};
+
+/// A planned re-push.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RepushPlan {
+    /// Hand positions from where it is, backing off, round the arc, to the
+    /// start of the push.
+    pub reposition_m: Vec<Point3<f64>>,
+    /// The push from the new side.
+    pub push: PushPlan,
+    /// Angle of the new side about the centre (direction centre -> hand).
+    pub side_rad: f64,
+}
+
+/// What the re-push planner can offer.
+#[derive(Debug, Clone, PartialEq)]
+pub enum RepushOutcome {
+    /// The next re-push.
+    Planned(RepushPlan),
+    /// `max_repushes` re-pushes have been planned already.
+    LimitReached,
+    /// Every remaining side is used, blocked or outside the allowed area.
+    NoFreeSide,
+}
+
+/// Plans re-pushes around one object, remembering the sides used.
+#[derive(Debug, Clone)]
+pub struct RepushPlanner {
+    cfg: PushConfig,
+    hand: HandShape,
+    rotation: UnitQuaternion<f64>,
+    first_side_rad: f64,
+    sides_used_rad: Vec<f64>,
+    repushes: u32,
+}
+
+fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    d.min(2.0 * PI - d)
+}
+
+impl RepushPlanner {
+    /// A planner after `first` (the first push), for a hand of `hand` shape
+    /// held at `rotation`.
+    pub fn new(
+        first: &PushPlan,
+        hand: HandShape,
+        rotation: UnitQuaternion<f64>,
+        cfg: &PushConfig,
+    ) -> Result<Self, PlanningError> {
+        cfg.validate()?;
+        let side = first.normal.y.atan2(first.normal.x);
+        Ok(Self {
+            cfg: cfg.clone(),
+            hand,
+            rotation,
+            first_side_rad: side,
+            sides_used_rad: vec![side],
+            repushes: 0,
+        })
+    }
+
+    /// Sides used so far (the first push's and each re-push's), radians.
+    pub fn sides_used_rad(&self) -> &[f64] {
+        &self.sides_used_rad
+    }
+
+    /// The next re-push from the hand at `hand_m` round the object centre
+    /// `centre_m` (its current estimate), avoiding `regions` and, if given,
+    /// keeping the hand centre inside the table-plane box `allowed_xy_m`
+    /// (`[min, max]`, e.g. the arm's search region).
+    pub fn next(
+        &mut self,
+        hand_m: &Point3<f64>,
+        centre_m: &Point3<f64>,
+        regions: &[CollisionRegion],
+        allowed_xy_m: Option<[[f64; 2]; 2]>,
+    ) -> Result<RepushOutcome, PlanningError> {
+        for (what, p) in [
+            ("re-push hand position", hand_m),
+            ("re-push object centre", centre_m),
+        ] {
+            if !p.iter().all(|x| x.is_finite()) {
+                return Err(PlanningError::NonFinite { what: what.into() });
+            }
+        }
+        if self.repushes >= self.cfg.max_repushes {
+            return Ok(RepushOutcome::LimitReached);
+        }
+        let offset = Vector3::new(hand_m.x - centre_m.x, hand_m.y - centre_m.y, 0.0);
+        let r_now = offset.norm();
+        if r_now < self.cfg.min_normal_length_m {
+            return Err(PlanningError::DegenerateNormal {
+                length_m: r_now,
+                horizontal_fraction: 0.0,
+                min_length_m: self.cfg.min_normal_length_m,
+                min_horizontal_fraction: self.cfg.min_horizontal_fraction,
+            });
+        }
+        let a = self.cfg.repush_angle_rad;
+        let here = offset.y.atan2(offset.x);
+        let radius = r_now + self.cfg.repush_standoff_m;
+        let max_k = (PI / a + 1e-9).floor() as i64;
+        let candidates = (1..=max_k).flat_map(|k| [k as f64 * a, -(k as f64) * a]);
+        for turn in candidates {
+            let side = self.first_side_rad + turn;
+            if self
+                .sides_used_rad
+                .iter()
+                .any(|&u| angle_between(u, side) < a / 2.0 - 1e-9)
+            {
+                continue;
+            }
+            let path = self.reposition(hand_m, centre_m, here, side, radius);
+            let normal = Unit::new_normalize(Vector3::new(side.cos(), side.sin(), 0.0));
+            let start = *path.last().unwrap_or(hand_m);
+            let end = start
+                - normal.into_inner() * (self.cfg.repush_standoff_m + self.cfg.push_distance_m);
+            let mut all = path.clone();
+            all.push(end);
+            let inside = |p: &Point3<f64>| {
+                allowed_xy_m.is_none_or(|[lo, hi]| {
+                    p.x >= lo[0] && p.x <= hi[0] && p.y >= lo[1] && p.y <= hi[1]
+                })
+            };
+            if !all.iter().all(inside) {
+                continue;
+            }
+            if self
+                .hand
+                .first_path_collision(&self.rotation, &all, regions)
+                .is_some()
+            {
+                continue;
+            }
+            self.sides_used_rad.push(side);
+            self.repushes += 1;
+            return Ok(RepushOutcome::Planned(RepushPlan {
+                reposition_m: path,
+                push: PushPlan {
+                    start_m: start,
+                    end_m: end,
+                    normal,
+                    normal_source: NormalSource::Contacts,
+                    max_speed_m_per_s: self.cfg.max_speed_m_per_s,
+                    max_force_n: self.cfg.max_force_n,
+                },
+                side_rad: side,
+            }));
+        }
+        Ok(RepushOutcome::NoFreeSide)
+    }
+
+    /// Back off radially to `radius`, then round the circle from `here` to
+    /// `side` the shorter way.
+    fn reposition(
+        &self,
+        hand_m: &Point3<f64>,
+        centre_m: &Point3<f64>,
+        here: f64,
+        side: f64,
+        radius: f64,
+    ) -> Vec<Point3<f64>> {
+        let at = |phi: f64| {
+            Point3::new(
+                centre_m.x + radius * phi.cos(),
+                centre_m.y + radius * phi.sin(),
+                hand_m.z,
+            )
+        };
+        let sweep = {
+            let d = (side - here).rem_euclid(2.0 * PI);
+            if d > PI {
+                d - 2.0 * PI
+            } else {
+                d
+            }
+        };
+        let n = (sweep.abs() / self.cfg.arc_step_rad).ceil().max(1.0) as usize;
+        let mut path = vec![*hand_m];
+        path.extend((0..=n).map(|k| at(here + sweep * k as f64 / n as f64)));
+        path
+    }
+}
