@@ -130,6 +130,23 @@ impl VoxelMap {
         Ok(())
     }
 
+    /// Sets the object's whole box back to unknown (every voxel of its
+    /// columns up to and including the voxel holding its highest contact)
+    /// and drops its label: for after a push, when it has moved. Returns
+    /// how many voxels changed.
+    pub fn clear_object(&mut self, id: ObjectId) -> Result<usize, PlanningError> {
+        let b = self.object_bounds(id)?;
+        let s = self.grid.voxel_size_m();
+        let top =
+            self.grid.origin_m().z + ((b.max_m.z - self.grid.origin_m().z) / s).floor() * s + s;
+        let inset = s / 4.0;
+        let lo = Point3::new(b.min_m.x + inset, b.min_m.y + inset, b.min_m.z);
+        let hi = Point3::new(b.max_m.x - inset, b.max_m.y - inset, top);
+        let n = self.clear_region(&lo, &hi)?;
+        self.objects.retain(|o| o.id != id);
+        Ok(n)
+    }
+
     /// The box over an object's voxel columns, from the table to the highest
     /// contact seen in those columns.
     pub fn object_bounds(&self, id: ObjectId) -> Result<ObjectBounds, PlanningError> {

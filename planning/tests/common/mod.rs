@@ -1,0 +1,74 @@
+//! Helpers shared by the behaviour tests.
+#![allow(dead_code)]
+
+use handsight_planning::{
+    HandSweep, PathPoint, PlanningConfig, ProximityRay, TactileFrame, VoxelMap,
+};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+
+pub fn cfg() -> PlanningConfig {
+    PlanningConfig::default()
+}
+
+pub fn map() -> VoxelMap {
+    let c = cfg();
+    VoxelMap::new(&c.map, &c.hand).unwrap()
+}
+
+pub fn ray(origin: [f64; 3], direction: [f64; 3], hit: Option<f64>) -> ProximityRay {
+    ProximityRay {
+        origin: Point3::from(origin),
+        direction: Vector3::from(direction),
+        hit_distance_m: hit,
+    }
+}
+
+pub fn pose(p: &Point3<f64>, rotation: &UnitQuaternion<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::from(p.coords), *rotation)
+}
+
+pub fn sweep_frame(
+    from: &Point3<f64>,
+    to: &Point3<f64>,
+    rotation: &UnitQuaternion<f64>,
+) -> TactileFrame {
+    TactileFrame {
+        sweep: Some(HandSweep {
+            from: pose(from, rotation),
+            to: pose(to, rotation),
+        }),
+        ..TactileFrame::default()
+    }
+}
+
+/// Moves the hand along a path, integrating its sweep between waypoints.
+pub fn execute(map: &mut VoxelMap, path: &[PathPoint], rotation: &UnitQuaternion<f64>) {
+    for w in path.windows(2) {
+        map.integrate(&[sweep_frame(&w[0].position_m, &w[1].position_m, rotation)])
+            .unwrap();
+    }
+}
+
+/// The crossing length of segment a -> b with the axis-aligned box [lo, hi].
+pub fn crossing_length(
+    a: &Point3<f64>,
+    b: &Point3<f64>,
+    lo: &Point3<f64>,
+    hi: &Point3<f64>,
+) -> f64 {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for k in 0..3 {
+        if d[k].abs() < 1e-15 {
+            if a[k] < lo[k] || a[k] > hi[k] {
+                return 0.0;
+            }
+        } else {
+            let ta = (lo[k] - a[k]) / d[k];
+            let tb = (hi[k] - a[k]) / d[k];
+            t0 = t0.max(ta.min(tb));
+            t1 = t1.min(ta.max(tb));
+        }
+    }
+    ((t1 - t0).max(0.0)) * d.norm()
+}

@@ -1,0 +1,39 @@
+//! `configs/planning.toml` loads, validates and holds the defaults.
+
+use std::path::Path;
+
+use handsight_planning::{PlanningConfig, PlanningError};
+
+fn config_path() -> std::path::PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/planning.toml")
+}
+
+#[test]
+fn the_shipped_config_loads_and_equals_the_defaults() {
+    let loaded = PlanningConfig::from_file(&config_path()).unwrap();
+    assert_eq!(loaded, PlanningConfig::default());
+}
+
+#[test]
+fn a_bad_value_names_its_field() {
+    let text = std::fs::read_to_string(config_path()).unwrap();
+    let bad = text.replace("push_distance_m = 0.05", "push_distance_m = -0.05");
+    let config: PlanningConfig = toml::from_str(&bad).unwrap();
+    let e = config.validate().unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanningError::InvalidConfig {
+                field: "push.push_distance_m",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_missing_file_is_a_read_error() {
+    let e = PlanningConfig::from_file(Path::new("/nonexistent/planning.toml")).unwrap_err();
+    assert!(matches!(e, PlanningError::ConfigRead { .. }), "{e}");
+}
