@@ -19,6 +19,9 @@ pub enum ControlError {
         /// The allowed range, in words.
         expected: String,
     },
+    /// A configuration file does not parse (the message names the key).
+    #[error("configuration: {0}")]
+    Config(String),
     /// A grasp problem has no contacts.
     #[error("the grasp problem has no contacts")]
     NoContacts,

@@ -4,7 +4,7 @@ use handsight_robot::Wrench;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
-use crate::ControlError;
+use crate::{Contact, ControlError, FrictionModel, GraspProblem, Objective};
 
 /// The weight classes of the retrieval paper (003): light 0-150 g, medium
 /// 150-300 g, heavy > 300 g, or none.
@@ -43,6 +43,12 @@ pub struct GraspLoadConfig {
     pub disturbance_margin_n: f64,
     /// Gravitational acceleration, m/s^2.
     pub gravity_m_per_s2: f64,
+    /// Lower bound on each contact's normal force, N (0: the friction cone
+    /// alone keeps it pushing).
+    pub min_normal_force_n: f64,
+    /// Upper bound on each contact's normal force, N: the 25 N maximum
+    /// grasping force of paper 004's gripper.
+    pub max_normal_force_n: f64,
 }
 
 impl Default for GraspLoadConfig {
@@ -55,6 +61,8 @@ impl Default for GraspLoadConfig {
             safety_factor: 1.5,
             disturbance_margin_n: 0.5,
             gravity_m_per_s2: 9.81,
+            min_normal_force_n: 0.0,
+            max_normal_force_n: 25.0,
         }
     }
 }
@@ -91,7 +99,40 @@ impl GraspLoadConfig {
                 "finite and > 0",
             ));
         }
-        Ok(())
+        crate::grasp_problem::validate_bounds(self.min_normal_force_n, self.max_normal_force_n)
+            .map_err(|e| match e {
+                ControlError::InvalidField {
+                    field,
+                    value,
+                    expected,
+                } => ControlError::InvalidField {
+                    field: format!("{prefix}.{field}"),
+                    value,
+                    expected,
+                },
+                other => other,
+            })
+    }
+
+    /// The allocation problem of holding an object of `class` with
+    /// `contacts`, gravity along `down`, with this config's bounds.
+    pub fn problem(
+        &self,
+        contacts: Vec<Contact>,
+        object_centre_m: Vector3<f64>,
+        class: WeightClass,
+        down: Vector3<f64>,
+        objective: Objective,
+    ) -> GraspProblem {
+        GraspProblem {
+            contacts,
+            object_centre_m,
+            external_wrench: self.external_wrench(class, down),
+            min_normal_force_n: self.min_normal_force_n,
+            max_normal_force_n: self.max_normal_force_n,
+            objective,
+            friction_model: FrictionModel::Cone,
+        }
     }
 
     /// The mass assumed for `class`, kg.
