@@ -201,8 +201,11 @@ impl ArmSearch {
             &all_regions,
             "connecting move",
         )?;
+        // The connector ends on the lanes' first point; keep the lane's copy,
+        // which carries the lane position.
         let mut path = c.waypoints;
-        path.extend(lanes.into_iter().skip(1));
+        path.pop();
+        path.extend(lanes);
         self.waypoints = path;
         self.cursor = 0;
         Ok(())

@@ -1,0 +1,309 @@
+//! The zig-zag search: coverage, lane overlap, lifting over collision
+//! regions, re-planning, hand-over and the verdict.
+
+mod common;
+
+use common::{cfg, execute, map, pose, sweep_frame};
+use handsight_planning::{
+    lane_layout, plan_zigzag, Arm, ArmSearch, BimanualSearch, BimanualStatus, CollisionRegion,
+    ObjectLabel, PathPoint, SearchStatus, TactileFrame, VoxelMap,
+};
+use nalgebra::{Point3, UnitQuaternion};
+
+const HAND: [f64; 3] = [0.02, 0.045, 0.08];
+
+/// Independent check (no parry): sampled every millimetre, the hand box
+/// never overlaps a region's box below the region's top.
+fn assert_clear_of(path: &[PathPoint], regions: &[CollisionRegion]) {
+    for (i, w) in path.windows(2).enumerate() {
+        let (a, b) = (w[0].position_m, w[1].position_m);
+        let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let p = a + (b - a) * (k as f64 / n as f64);
+            for r in regions {
+                let overlap_xy = p.x + HAND[0] > r.min_m.x
+                    && p.x - HAND[0] < r.max_m.x
+                    && p.y + HAND[1] > r.min_m.y
+                    && p.y - HAND[1] < r.max_m.y;
+                assert!(
+                    !overlap_xy || p.z - HAND[2] >= r.max_m.z,
+                    "segment {i} enters {r:?} at {p:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Heights are continuous and no steeper than the configured slope (with
+/// the cosine ramp's pi/2 peak factor already inside the bound).
+fn assert_smooth(path: &[PathPoint], max_slope: f64) {
+    for w in path.windows(2) {
+        let (a, b) = (w[0].position_m, w[1].position_m);
+        let run = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+        let rise = (b.z - a.z).abs();
+        assert!(
+            rise <= max_slope * run + 1e-9,
+            "rise {rise} over run {run} at {a:?}"
+        );
+    }
+}
+
+fn label_box(m: &mut VoxelMap, centre: [f64; 2], half: [f64; 2], height: f64, target: bool) {
+    let mut pts = Vec::new();
+    for i in 0..=6 {
+        for k in 0..=6 {
+            let u = -1.0 + i as f64 / 3.0;
+            let z = height * k as f64 / 6.0;
+            pts.push(Point3::new(centre[0] + u * half[0], centre[1] - half[1], z));
+            pts.push(Point3::new(centre[0] + u * half[0], centre[1] + half[1], z));
+            pts.push(Point3::new(centre[0] - half[0], centre[1] + u * half[1], z));
+            pts.push(Point3::new(centre[0] + half[0], centre[1] + u * half[1], z));
+        }
+    }
+    m.integrate(&[TactileFrame {
+        contacts: pts,
+        ..Default::default()
+    }])
+    .unwrap();
+    m.label_object(
+        &Point3::new(centre[0] - half[0], centre[1], height / 2.0),
+        ObjectLabel {
+            class: "box".into(),
+            confidence: 0.95,
+            is_target: target,
+        },
+    )
+    .unwrap();
+}
+
+/// Drives a search to its end, integrating the hand's sweep.
+fn run(search: &mut ArmSearch, m: &mut VoxelMap, from: Option<Point3<f64>>) -> usize {
+    let q = search.hand_rotation();
+    let mut last = from;
+    let mut steps = 0;
+    while let Some(p) = search.next_pose() {
+        let here = Point3::from(p.translation.vector);
+        let prev = last.unwrap_or(here);
+        m.integrate(&[sweep_frame(&prev, &here, &q)]).unwrap();
+        last = Some(here);
+        search.advance();
+        steps += 1;
+    }
+    steps
+}
+
+#[test]
+fn an_empty_region_is_covered_completely_with_lane_overlap_within_config() {
+    let c = cfg();
+    for arm in [Arm::Left, Arm::Right] {
+        let mut m = map();
+        let region = m.arm_region(arm);
+        let plan = plan_zigzag(&region, &c, &[]).unwrap();
+        let l = &plan.layout;
+        let n = l.lanes_y_m.len();
+        assert!(n >= 2);
+        // At least the configured overlap, with the fewest lanes that give it.
+        assert!(l.overlap_fraction >= c.zigzag.lane_overlap_fraction - 1e-12);
+        let nominal = c.zigzag.sensing_width_m * (1.0 - c.zigzag.lane_overlap_fraction);
+        assert!(l.spacing_m * (n - 1) as f64 / (n - 2) as f64 > nominal);
+        // The hand's footprint never leaves the arm's region.
+        for w in &plan.waypoints {
+            let p = w.position_m;
+            assert!(p.y - HAND[1] >= region.min_xy_m[1] - 1e-12);
+            assert!(p.y + HAND[1] <= region.max_xy_m[1] + 1e-12);
+            assert!(p.x - HAND[0] >= region.min_xy_m[0] - 1e-12);
+            assert!(p.x + HAND[0] <= region.max_xy_m[0] + 1e-12);
+            assert!((p.z - plan.sweep_z_m).abs() < 1e-12);
+        }
+        execute(&mut m, &plan.waypoints, &plan.hand_rotation);
+        assert_eq!(m.coverage(arm).fraction(), 1.0, "{arm:?}");
+        assert_eq!(
+            m.coverage(arm.other()).explored,
+            0,
+            "regions do not overlap"
+        );
+    }
+}
+
+#[test]
+fn lanes_follow_the_configured_split() {
+    let mut c = cfg();
+    c.map.split_fraction = 0.25;
+    let m = VoxelMap::new(&c.map, &c.hand).unwrap();
+    let right = m.arm_region(Arm::Right);
+    let left = m.arm_region(Arm::Left);
+    assert!((right.max_xy_m[1] - (-0.2)).abs() < 1e-9);
+    assert_eq!(right.max_xy_m[1], left.min_xy_m[1]);
+    let lr = lane_layout(&right, &c);
+    let ll = lane_layout(&left, &c);
+    assert!(lr.lanes_y_m.len() < ll.lanes_y_m.len());
+}
+
+#[test]
+fn the_path_lifts_over_a_non_target_and_never_enters_it_below_its_height() {
+    let c = cfg();
+    let mut m = map();
+    label_box(&mut m, [0.55, -0.25], [0.04, 0.03], 0.09, false);
+    let regions = m.collision_regions();
+    assert_eq!(regions.len(), 1);
+    let plan = plan_zigzag(&m.arm_region(Arm::Right), &c, &regions).unwrap();
+    assert_clear_of(&plan.waypoints, &regions);
+    assert_smooth(&plan.waypoints, c.zigzag.max_ramp_slope);
+    let top = plan
+        .waypoints
+        .iter()
+        .map(|w| w.position_m.z)
+        .fold(0.0, f64::max);
+    assert!(
+        top >= regions[0].max_m.z + HAND[2],
+        "the hand passes over the box"
+    );
+    // It comes back down and resumes the lane: the last waypoint is at sweep height.
+    assert_eq!(plan.waypoints.last().unwrap().position_m.z, plan.sweep_z_m);
+    // The left region's path is unaffected.
+    let left = plan_zigzag(&m.arm_region(Arm::Left), &c, &regions).unwrap();
+    assert!(left
+        .waypoints
+        .iter()
+        .all(|w| w.position_m.z == left.sweep_z_m));
+}
+
+#[test]
+fn a_target_is_not_a_collision_region() {
+    let c = cfg();
+    let mut m = map();
+    label_box(&mut m, [0.55, -0.25], [0.04, 0.03], 0.09, true);
+    assert!(m.collision_regions().is_empty());
+    let plan = plan_zigzag(&m.arm_region(Arm::Right), &c, &m.collision_regions()).unwrap();
+    assert!(plan
+        .waypoints
+        .iter()
+        .all(|w| w.position_m.z == plan.sweep_z_m));
+}
+
+#[test]
+fn replanning_after_a_push_resumes_the_lanes_where_the_hand_left_them() {
+    let c = cfg();
+    let mut m = map();
+    let mut s = ArmSearch::new(&m, Arm::Right, &c).unwrap();
+    for _ in 0..40 {
+        s.advance();
+    }
+    let progress = s.progress_m();
+    assert!(progress > 0.3);
+    // The hand met an object, pushed it 5 cm forward, and it was labelled a non-target.
+    let hand = s.next_pose().unwrap().translation.vector;
+    let hand = Point3::new(hand.x + 0.05, hand.y, hand.z);
+    label_box(&mut m, [hand.x + 0.06, hand.y], [0.03, 0.03], 0.07, false);
+    let regions = m.collision_regions();
+    s.replan(&hand, &regions).unwrap();
+    let path = s.waypoints();
+    assert_eq!(path[0].position_m, hand);
+    // Resumes at the lane point it had reached, and never goes back.
+    let resumed: Vec<f64> = path.iter().filter_map(|w| w.lane_s_m).collect();
+    assert!((resumed[0] - progress).abs() < 1e-9);
+    assert!(resumed.windows(2).all(|w| w[1] >= w[0]));
+    // The connecting move is checked except its first step out of the margin.
+    let from = path.iter().position(|w| w.lane_s_m.is_some()).unwrap();
+    assert_clear_of(&path[from..], &regions);
+    assert_smooth(&path[from..], c.zigzag.max_ramp_slope);
+}
+
+#[test]
+fn when_one_arm_stops_the_other_takes_over_its_lanes_around_the_stopped_hand() {
+    let c = cfg();
+    let mut m = map();
+    let mut both = BimanualSearch::new(&m, &c).unwrap();
+    // The right arm sweeps part of its region, then stops (say it holds an object).
+    let swept = {
+        let right = &mut both.right;
+        let q = right.hand_rotation();
+        let mut last = None;
+        for _ in 0..120 {
+            let p = Point3::from(right.next_pose().unwrap().translation.vector);
+            m.integrate(&[sweep_frame(&last.unwrap_or(p), &p, &q)])
+                .unwrap();
+            last = Some(p);
+            right.advance();
+        }
+        last.unwrap()
+    };
+    let stopped = pose(&swept, &UnitQuaternion::identity());
+    let left_start = Point3::from(both.left.next_pose().unwrap().translation.vector);
+    both.hand_over(Arm::Right, &stopped, &left_start, &m)
+        .unwrap();
+    assert!(matches!(
+        both.right.status(&m),
+        SearchStatus::Stopped { .. }
+    ));
+    assert!(both.right.next_pose().is_none());
+    // The left arm's path never comes near the stopped hand.
+    for w in both.left.waypoints() {
+        let p = w.position_m;
+        let apart_x = (p.x - swept.x).abs() >= 2.0 * HAND[0] + 0.02;
+        let apart_y = (p.y - swept.y).abs() >= 2.0 * HAND[1] + 0.02;
+        assert!(
+            apart_x || apart_y,
+            "{p:?} too close to the stopped hand at {swept:?}"
+        );
+    }
+    run(&mut both.left, &mut m, Some(left_start));
+    assert_eq!(m.coverage(Arm::Left).fraction(), 1.0);
+    let right = m.coverage(Arm::Right).fraction();
+    assert!(
+        right > 0.9,
+        "the left arm swept most of the right region: {right}"
+    );
+    // Only the stopped hand's keep-out is left unexplored, so the verdict is not found.
+    match both.status(&m) {
+        BimanualStatus::NotFound { left, right } => {
+            assert_eq!(left.fraction(), 1.0);
+            assert!(right.fraction() < 1.0);
+        }
+        other => panic!("expected not found, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_full_search_without_the_target_reports_done_then_not_found() {
+    let c = cfg();
+    let mut m = map();
+    let mut both = BimanualSearch::new(&m, &c).unwrap();
+    assert_eq!(both.status(&m), BimanualStatus::Searching);
+    assert!(matches!(
+        both.left.status(&m),
+        SearchStatus::Exploring { .. }
+    ));
+    run(&mut both.left, &mut m, None);
+    run(&mut both.right, &mut m, None);
+    assert!(matches!(both.left.status(&m), SearchStatus::Done { .. }));
+    match both.status(&m) {
+        BimanualStatus::NotFound { left, right } => {
+            assert_eq!(left.fraction(), 1.0);
+            assert_eq!(right.fraction(), 1.0);
+        }
+        other => panic!("expected not found, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_search_past_an_obstacle_still_ends_with_a_clear_verdict() {
+    let c = cfg();
+    let mut m = map();
+    label_box(&mut m, [0.55, 0.25], [0.04, 0.03], 0.09, false);
+    let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
+    assert_clear_of(s.waypoints(), &m.collision_regions());
+    run(&mut s, &mut m, None);
+    // The voxels under the lifted hand beside the box (ramps included) stay
+    // unknown, so the search ends exhausted and says how far it got.
+    match s.status(&m) {
+        SearchStatus::Exhausted { coverage } => {
+            assert_eq!(coverage, m.coverage(Arm::Left));
+            assert!(
+                coverage.fraction() > 0.5 && coverage.fraction() < 1.0,
+                "{coverage:?}"
+            );
+        }
+        other => panic!("expected an exhausted search, got {other:?}"),
+    }
+}
