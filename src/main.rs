@@ -4,6 +4,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod tree_command;
+
 /// handsight: robot task-level control with behaviour trees.
 #[derive(Parser)]
 #[command(name = "handsight", version, about)]
@@ -13,9 +15,15 @@ struct Cli {
 }
 
 #[derive(Subcommand)]
-enum Command {}
+enum Command {
+    /// Behaviour trees: run, check or show a BehaviorTree.CPP v4 XML file.
+    #[command(subcommand)]
+    Tree(tree_command::TreeCommand),
+}
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match cli.command {}
+    match cli.command {
+        Command::Tree(command) => tree_command::run(command),
+    }
 }

@@ -19,6 +19,9 @@ use super::registry::{Arity, BuildCtx, NodeManifest, Registry};
 use super::script::Script;
 use super::value::Value;
 
+/// A node type with no ports: its ID, its description and how to make one.
+type PlainNode = (&'static str, &'static str, fn() -> Box<dyn Behavior>);
+
 fn manifest(id: &str, kind: NodeKind, ports: Vec<PortSpec>, description: &str) -> NodeManifest {
     NodeManifest::new(id, kind, ports, description)
 }
@@ -41,7 +44,7 @@ pub(crate) const SCRIPT_ERROR: &str = "\u{1}script:";
 pub(crate) fn register_builtins(r: &mut Registry) {
     use NodeKind::{Action, Condition, Control, Decorator};
 
-    let controls: [(&str, &str, fn() -> Box<dyn Behavior>); 5] = [
+    let controls: [PlainNode; 5] = [
         (
             "Sequence",
             "Ticks children in order until one fails",
@@ -158,7 +161,7 @@ pub(crate) fn register_builtins(r: &mut Registry) {
         );
     }
 
-    let simple_decorators: [(&str, &str, fn() -> Box<dyn Behavior>); 4] = [
+    let simple_decorators: [PlainNode; 4] = [
         ("Inverter", "Swaps SUCCESS and FAILURE", || {
             Box::new(Inverter)
         }),

@@ -2,6 +2,7 @@
 //! machine allows) or the wall clock, and the wake-up signal that lets a node
 //! ask to be ticked again at once.
 
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
 use std::time::{Duration, Instant};
 
@@ -84,9 +85,21 @@ impl Clock for WallClock {
 
 /// A flag a node (or another thread) raises to have its tree ticked again
 /// without waiting for the next period.
+///
+/// Raising and taking the flag are single atomic operations (a node may
+/// raise it at every tick); the mutex and condition variable are touched
+/// only while an executor is actually waiting.
 #[derive(Debug, Default, Clone)]
 pub struct WakeUp {
-    inner: Arc<(Mutex<bool>, Condvar)>,
+    inner: Arc<WakeUpInner>,
+}
+
+#[derive(Debug, Default)]
+struct WakeUpInner {
+    raised: AtomicBool,
+    waiters: AtomicUsize,
+    lock: Mutex<()>,
+    cv: Condvar,
 }
 
 impl WakeUp {
@@ -97,26 +110,32 @@ impl WakeUp {
 
     /// Raises the flag and wakes a waiting executor.
     pub fn emit(&self) {
-        let (flag, cv) = &*self.inner;
-        *flag.lock().unwrap_or_else(|e| e.into_inner()) = true;
-        cv.notify_all();
+        let inner = &*self.inner;
+        inner.raised.store(true, Ordering::Release);
+        if inner.waiters.load(Ordering::Acquire) > 0 {
+            // Taking the lock orders this notify after the waiter's check.
+            let _guard = inner.lock.lock().unwrap_or_else(|e| e.into_inner());
+            inner.cv.notify_all();
+        }
     }
 
     /// Lowers the flag; returns whether it was raised.
     pub fn take(&self) -> bool {
-        let (flag, _) = &*self.inner;
-        std::mem::take(&mut *flag.lock().unwrap_or_else(|e| e.into_inner()))
+        self.inner.raised.swap(false, Ordering::AcqRel)
     }
 
     /// Waits until the flag is raised or `timeout` passes; lowers it and
     /// returns whether it was raised.
     pub fn wait_for(&self, timeout: Duration) -> bool {
-        let (flag, cv) = &*self.inner;
-        let guard = flag.lock().unwrap_or_else(|e| e.into_inner());
-        let (mut guard, _) = cv
-            .wait_timeout_while(guard, timeout, |raised| !*raised)
+        let inner = &*self.inner;
+        inner.waiters.fetch_add(1, Ordering::AcqRel);
+        let guard = inner.lock.lock().unwrap_or_else(|e| e.into_inner());
+        let _unused = inner
+            .cv
+            .wait_timeout_while(guard, timeout, |_| !inner.raised.load(Ordering::Acquire))
             .unwrap_or_else(|e| e.into_inner());
-        std::mem::take(&mut *guard)
+        inner.waiters.fetch_sub(1, Ordering::AcqRel);
+        self.take()
     }
 }
 
@@ -134,5 +153,23 @@ mod tests {
         clock.sleep_until(Duration::from_millis(20), &wake);
         assert_eq!(clock.now(), Duration::from_millis(10));
         assert!(!wake.take());
+    }
+
+    #[test]
+    fn wall_clock_wait_is_cut_short_by_a_wake_up_from_another_thread() {
+        let wake = WakeUp::new();
+        let other = wake.clone();
+        let t = std::thread::spawn(move || {
+            std::thread::sleep(Duration::from_millis(20));
+            other.emit();
+        });
+        let start = std::time::Instant::now();
+        assert!(wake.wait_for(Duration::from_secs(30)));
+        assert!(start.elapsed() < Duration::from_secs(30));
+        t.join().unwrap();
+        assert!(
+            !wake.wait_for(Duration::from_millis(1)),
+            "the flag was lowered"
+        );
     }
 }

@@ -32,6 +32,7 @@ pub use node::{Behavior, NodeError, NodeKind, Param, TickCtx};
 pub use observer::{ConsolePrinter, Observer, Transition, TransitionLog, TransitionRecord};
 pub use ports::{PortDirection, PortSpec};
 pub use registry::{Arity, BuildCtx, NodeManifest, Registry};
+pub use render::RenderOptions;
 pub use status::NodeStatus;
 pub use tree::Tree;
 pub use value::{PortType, PortValue, Value};

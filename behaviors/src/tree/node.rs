@@ -53,6 +53,10 @@ impl NodeKind {
     }
 }
 
+/// An error travelling up the tree: boxed, so that the `Result` of every
+/// tick stays two words wide on the hot path.
+pub(crate) type Fault = Box<Error>;
+
 /// A failure inside a node's tick: a missing input, a value that does not
 /// convert, a broken invariant. It stops the tick and reaches the caller as
 /// [`Error::Runtime`] with the node's path.
@@ -64,7 +68,7 @@ enum NodeErrorRepr {
     Message(Box<str>),
     /// An error of a descendant, travelling up unchanged: it already names
     /// the node it happened in.
-    Descendant(Box<Error>),
+    Descendant(Fault),
 }
 
 impl NodeError {
@@ -73,8 +77,8 @@ impl NodeError {
         NodeError(NodeErrorRepr::Message(message.into().into_boxed_str()))
     }
 
-    fn descendant(e: Error) -> Self {
-        NodeError(NodeErrorRepr::Descendant(Box::new(e)))
+    fn descendant(e: Fault) -> Self {
+        NodeError(NodeErrorRepr::Descendant(e))
     }
 }
 
@@ -165,6 +169,8 @@ pub(crate) struct TickEnv {
     pub observers: Vec<Box<dyn Observer>>,
     pub wake_up: WakeUp,
     pub enums: Arc<std::collections::HashMap<String, i64>>,
+    /// Nodes ticked so far (for profiling: ns per visited node).
+    pub node_ticks: u64,
 }
 
 impl NodeCore {
@@ -190,19 +196,19 @@ impl NodeCore {
         }
     }
 
-    fn runtime_error(&self, message: impl Into<String>) -> Error {
-        Error::Runtime {
+    fn runtime_error(&self, message: impl Into<String>) -> Fault {
+        Box::new(Error::Runtime {
             path: self.path.to_string(),
             id: self.id.to_string(),
             message: message.into(),
-        }
+        })
     }
 
     fn port(&self, name: &str) -> Option<&PortBinding> {
         self.ports.iter().find(|p| &*p.name == name)
     }
 
-    fn run_script(&self, script: &Script, env: &TickEnv) -> Result<Value, Error> {
+    fn run_script(&self, script: &Script, env: &TickEnv) -> Result<Value, Fault> {
         let mut senv = BlackboardEnv {
             blackboard: &self.blackboard,
             enums: &env.enums,
@@ -212,7 +218,7 @@ impl NodeCore {
         })
     }
 
-    fn script_is_true(&self, script: &Script, env: &TickEnv) -> Result<bool, Error> {
+    fn script_is_true(&self, script: &Script, env: &TickEnv) -> Result<bool, Fault> {
         let v = self.run_script(script, env)?;
         v.to_bool().map_err(|why| {
             self.runtime_error(format!(
@@ -264,7 +270,8 @@ pub struct Node {
 impl Node {
     /// BT.CPP's `executeTick`: pre-conditions, the node's tick, the
     /// post-conditions, and the status change.
-    pub(crate) fn execute_tick(&mut self, env: &mut TickEnv) -> Result<NodeStatus, Error> {
+    pub(crate) fn execute_tick(&mut self, env: &mut TickEnv) -> Result<NodeStatus, Fault> {
+        env.node_ticks += 1;
         let pre = if self.core.conditions.is_some() {
             self.check_pre_conditions(env)?
         } else {
@@ -283,7 +290,7 @@ impl Node {
                     Err(NodeError(NodeErrorRepr::Message(m))) => {
                         return Err(self.core.runtime_error(m))
                     }
-                    Err(NodeError(NodeErrorRepr::Descendant(e))) => return Err(*e),
+                    Err(NodeError(NodeErrorRepr::Descendant(e))) => return Err(e),
                 };
                 if status == NodeStatus::Idle {
                     return Err(self.core.runtime_error("a node must never return IDLE"));
@@ -306,7 +313,7 @@ impl Node {
         Ok(new)
     }
 
-    fn check_pre_conditions(&mut self, env: &mut TickEnv) -> Result<Option<NodeStatus>, Error> {
+    fn check_pre_conditions(&mut self, env: &mut TickEnv) -> Result<Option<NodeStatus>, Fault> {
         let Some(c) = self.core.conditions.as_deref() else {
             return Ok(None);
         };
@@ -345,7 +352,7 @@ impl Node {
         &mut self,
         status: NodeStatus,
         env: &mut TickEnv,
-    ) -> Result<(), Error> {
+    ) -> Result<(), Fault> {
         let Some(c) = self.core.conditions.as_deref() else {
             return Ok(());
         };
@@ -365,7 +372,7 @@ impl Node {
 
     /// BT.CPP's `haltNode`: the node's own clean-up, its children halted and
     /// reset, its status back to `Idle`, then its `_onHalted` script.
-    pub(crate) fn halt_node(&mut self, env: &mut TickEnv) -> Result<(), Error> {
+    pub(crate) fn halt_node(&mut self, env: &mut TickEnv) -> Result<(), Fault> {
         {
             let mut ctx = TickCtx {
                 env,
@@ -390,7 +397,7 @@ impl Node {
     }
 
     /// BT.CPP's `haltChild`: halt if running, then reset to `Idle`.
-    pub(crate) fn halt_and_reset(&mut self, env: &mut TickEnv) -> Result<(), Error> {
+    pub(crate) fn halt_and_reset(&mut self, env: &mut TickEnv) -> Result<(), Fault> {
         if self.core.status == NodeStatus::Running {
             self.halt_node(env)?;
         }
@@ -612,6 +619,6 @@ impl TickCtx<'_> {
     }
 }
 
-fn forward(e: Error) -> NodeError {
+fn forward(e: Fault) -> NodeError {
     NodeError::descendant(e)
 }

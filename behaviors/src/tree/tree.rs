@@ -43,14 +43,14 @@ impl Tree {
     }
 
     fn tick_root(&mut self, follow_wake_ups: bool) -> Result<NodeStatus, Error> {
-        let mut status = self.root.execute_tick(&mut self.env)?;
+        let mut status = self.root.execute_tick(&mut self.env).map_err(|e| *e)?;
         let mut reticks = 0;
         while follow_wake_ups
             && status == NodeStatus::Running
             && reticks < MAX_WAKE_UP_RETICKS
             && self.env.wake_up.take()
         {
-            status = self.root.execute_tick(&mut self.env)?;
+            status = self.root.execute_tick(&mut self.env).map_err(|e| *e)?;
             reticks += 1;
         }
         if status.is_completed() {
@@ -89,7 +89,7 @@ impl Tree {
     /// Halts every running node (their `on_halted` and `_onHalted` run) and
     /// resets every node to IDLE (BT.CPP's `haltTree`).
     pub fn halt(&mut self) -> Result<(), Error> {
-        self.root.halt_node(&mut self.env)?;
+        self.root.halt_node(&mut self.env).map_err(|e| *e)?;
         reset_all(&mut self.root, &mut self.env);
         Ok(())
     }
@@ -119,6 +119,11 @@ impl Tree {
         &self.id
     }
 
+    /// How many node ticks (visits) the tree has executed since it was built.
+    pub fn node_ticks(&self) -> u64 {
+        self.env.node_ticks
+    }
+
     /// The number of nodes.
     pub fn node_count(&self) -> usize {
         self.node_count
@@ -144,9 +149,9 @@ impl Tree {
         self.env.wake_up = wake_up;
     }
 
-    /// The tree drawn as text with the current statuses.
-    pub fn render(&self, with_ports: bool) -> String {
-        super::render::render(&self.root, with_ports)
+    /// The tree drawn as text.
+    pub fn render(&self, options: super::render::RenderOptions) -> String {
+        super::render::render(&self.root, options)
     }
 }
 
@@ -216,6 +221,7 @@ impl Registry {
                         observers: Vec::new(),
                         wake_up: WakeUp::new(),
                         enums: Arc::clone(&self.enums),
+                        node_ticks: 0,
                     },
                     blackboard,
                     id,

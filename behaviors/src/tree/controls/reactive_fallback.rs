@@ -18,17 +18,9 @@ use crate::tree::status::NodeStatus;
 ///   <MoveTowardsGoal/>
 /// </ReactiveFallback>
 /// ```
-#[derive(Debug)]
+#[derive(Debug, Default)]
 pub struct ReactiveFallback {
     running_child: Option<usize>,
-}
-
-impl Default for ReactiveFallback {
-    fn default() -> Self {
-        Self {
-            running_child: None,
-        }
-    }
 }
 
 impl Behavior for ReactiveFallback {

@@ -18,17 +18,9 @@ use crate::tree::status::NodeStatus;
 ///   <FollowPath path="{path}"/>
 /// </ReactiveSequence>
 /// ```
-#[derive(Debug)]
+#[derive(Debug, Default)]
 pub struct ReactiveSequence {
     running_child: Option<usize>,
-}
-
-impl Default for ReactiveSequence {
-    fn default() -> Self {
-        Self {
-            running_child: None,
-        }
-    }
 }
 
 impl Behavior for ReactiveSequence {

@@ -273,7 +273,8 @@ impl<'a> Builder<'a> {
         let mut c = Conditions::default();
         let mut any = false;
         for attr in &el.attrs {
-            if !CONDITION_ATTRS.contains(&attr.name.as_str()) {
+            // An empty condition attribute (Groot2 writes them) means none.
+            if !CONDITION_ATTRS.contains(&attr.name.as_str()) || attr.value.trim().is_empty() {
                 continue;
             }
             let script = match Script::parse(&attr.value) {
