@@ -22,11 +22,17 @@ fn fixture(name: &str) -> std::path::PathBuf {
 #[test]
 fn subtree_remapping_autoremap_and_isolation() {
     let reg = Registry::with_builtins();
-    let mut tree = reg.create_tree_from_file(&fixture("subtrees.xml"), None).unwrap();
+    let mut tree = reg
+        .create_tree_from_file(&fixture("subtrees.xml"), None)
+        .unwrap();
     assert_eq!(tick_at(&mut tree, 0), Success);
     let bb = tree.blackboard();
     assert_eq!(bb.get("answer"), Some(Value::str("cup-3")));
-    assert_eq!(bb.get("speed"), Some(Value::Int(20)), "autoremap writes the parent's entry");
+    assert_eq!(
+        bb.get("speed"),
+        Some(Value::Int(20)),
+        "autoremap writes the parent's entry"
+    );
     assert_eq!(bb.get("_local"), None, "private keys stay in the subtree");
     assert_eq!(bb.get("root_seen"), Some(Value::Bool(true)));
     assert_eq!(bb.get("object"), None);
@@ -38,10 +44,12 @@ fn typed_registry() -> Registry {
         "SetInt",
         vec![PortSpec::output::<i64>("out", "an integer")],
         "writes 42",
-        |_| Ok(|ctx: &mut handsight_behaviors::tree::TickCtx<'_>| {
-            ctx.set_output("out", 42i64)?;
-            Ok(true)
-        }),
+        |_| {
+            Ok(|ctx: &mut handsight_behaviors::tree::TickCtx<'_>| {
+                ctx.set_output("out", 42i64)?;
+                Ok(true)
+            })
+        },
     )
     .unwrap();
     reg.register_sync_action(
@@ -71,8 +79,14 @@ fn typed_registry() -> Registry {
 fn ports_of_different_types_on_one_entry_fail_to_load() {
     let reg = typed_registry();
     let xml = doc(r#"<Sequence><SetInt out="{k}"/><ReadBool flag="{k}"/></Sequence>"#);
-    let err = reg.create_tree_from_text(&xml, None).unwrap_err().to_string();
-    assert!(err.contains("[k]") && err.contains("int") && err.contains("bool"), "{err}");
+    let err = reg
+        .create_tree_from_text(&xml, None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("[k]") && err.contains("int") && err.contains("bool"),
+        "{err}"
+    );
 }
 
 /// BT.CPP `BlackboardTest.SetOutputFromText`: a string converts to the
@@ -80,17 +94,19 @@ fn ports_of_different_types_on_one_entry_fail_to_load() {
 #[test]
 fn strings_convert_to_declared_types_and_types_lock() {
     let reg = typed_registry();
-    let xml = doc(
-        r#"<Sequence>
+    let xml = doc(r#"<Sequence>
              <SetBlackboard value="2.5" output_key="v"/>
              <ReadDouble value="{v}"/>
              <SetInt out="{n}"/>
              <Script code="n = '7'"/>
-           </Sequence>"#,
-    );
+           </Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Success);
-    assert_eq!(tree.blackboard().get("n"), Some(Value::Int(7)), "'7' converted to the locked int");
+    assert_eq!(
+        tree.blackboard().get("n"),
+        Some(Value::Int(7)),
+        "'7' converted to the locked int"
+    );
     let entry = tree.blackboard().entry("n").unwrap();
     assert_eq!(entry.port_type(), PortType::Int);
     assert!(tree.blackboard().set("n", "seven").is_err());
@@ -101,12 +117,10 @@ fn strings_convert_to_declared_types_and_types_lock() {
 #[test]
 fn set_blackboard_copies_entries() {
     let reg = typed_registry();
-    let xml = doc(
-        r#"<Sequence>
+    let xml = doc(r#"<Sequence>
              <SetInt out="{a}"/>
              <SetBlackboard value="{a}" output_key="b"/>
-           </Sequence>"#,
-    );
+           </Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Success);
     assert_eq!(tree.blackboard().get("b"), Some(Value::Int(42)));
@@ -121,7 +135,10 @@ fn bad_literal_is_a_load_error() {
         .create_tree_from_text(&doc(r#"<ReadDouble value="fast"/>"#), None)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("port 'value'") && err.contains("real number"), "{err}");
+    assert!(
+        err.contains("port 'value'") && err.contains("real number"),
+        "{err}"
+    );
 }
 
 /// BT.CPP `BlackboardTest.DefaultPortRemapping` (`{=}`).

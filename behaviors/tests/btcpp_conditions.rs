@@ -15,16 +15,18 @@ use NodeStatus::{Failure, Running, Success};
 fn while_calls_on_halt() {
     let mut reg = Registry::with_builtins();
     let action = async_action(&mut reg, "KeepRunning", 10_000, Success);
-    let xml = doc(
-        r#"<Sequence>
+    let xml = doc(r#"<Sequence>
              <Script code="A := 1; B := 0"/>
              <KeepRunning _while="A == 1" _onHalted="B = 69"/>
-           </Sequence>"#,
-    );
+           </Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Running);
     tree.blackboard().set("A", 0i64).unwrap();
-    assert_eq!(tick_at(&mut tree, 10), Success, "the skipped child lets the Sequence succeed");
+    assert_eq!(
+        tick_at(&mut tree, 10),
+        Success,
+        "the skipped child lets the Sequence succeed"
+    );
     assert_eq!(action.halts(), 1);
     assert_eq!(tree.blackboard().get("B"), Some(Value::Int(69)));
     assert!(all_idle(&tree));
@@ -36,15 +38,13 @@ fn while_calls_on_halt() {
 fn preconditions_basic() {
     let mut reg = Registry::with_builtins();
     let a = sync_action(&mut reg, "A", Success);
-    let xml = doc(
-        r#"<Sequence>
+    let xml = doc(r#"<Sequence>
              <Script code="counter := 1"/>
              <A _skipIf="counter == 1"/>
              <A _successIf="counter == 1" name="A2"/>
              <ForceSuccess><A _failureIf="counter == 1" name="A3"/></ForceSuccess>
              <A _skipIf="counter == 2" name="A4"/>
-           </Sequence>"#,
-    );
+           </Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Success);
     assert_eq!(a.ticks(), 1, "only A4 is ticked");
@@ -74,17 +74,19 @@ fn postconditions_basic() {
     let mut reg = Registry::with_builtins();
     let _ok = sync_action(&mut reg, "Ok", Success);
     let _bad = sync_action(&mut reg, "Bad", Failure);
-    let xml = doc(
-        r#"<Sequence>
+    let xml = doc(r#"<Sequence>
              <Script code="A := 0; B := 0; C := 0; D := 0"/>
              <Ok _onSuccess="A = 42" _onFailure="A = 13"/>
              <ForceSuccess><Bad _onSuccess="B = 42" _onFailure="B = 13" _post="C = 7"/></ForceSuccess>
              <Sleep msec="20" _post="D = D + 1"/>
-           </Sequence>"#,
-    );
+           </Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Running);
-    assert_eq!(tree.blackboard().get("D"), Some(Value::Int(0)), "_post waits for the end");
+    assert_eq!(
+        tree.blackboard().get("D"),
+        Some(Value::Int(0)),
+        "_post waits for the end"
+    );
     assert_eq!(tick_at(&mut tree, 20), Success);
     let bb = tree.blackboard();
     assert_eq!(bb.get("A"), Some(Value::Int(42)));
@@ -100,12 +102,10 @@ fn script_condition_with_enums() {
     let mut reg = Registry::with_builtins();
     reg.register_enum("SLIDING", 0);
     reg.register_enum("APPROPRIATE", 1);
-    let xml = doc(
-        r#"<Sequence>
+    let xml = doc(r#"<Sequence>
              <Script code="state := APPROPRIATE"/>
              <ScriptCondition code="state == APPROPRIATE &amp;&amp; state != SLIDING"/>
-           </Sequence>"#,
-    );
+           </Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Success);
 }

@@ -101,7 +101,10 @@ fn sequence_with_memory_resumes_at_failed_child() {
     let a1 = sync_action(&mut reg, "A1", Success);
     let a2 = sync_action(&mut reg, "A2", Failure);
     let mut tree = reg
-        .create_tree_from_text(&doc("<SequenceWithMemory><C/><A1/><A2/></SequenceWithMemory>"), None)
+        .create_tree_from_text(
+            &doc("<SequenceWithMemory><C/><A1/><A2/></SequenceWithMemory>"),
+            None,
+        )
         .unwrap();
     assert_eq!(tick_at(&mut tree, 0), Failure);
     assert_eq!((c.ticks(), a1.ticks(), a2.ticks()), (1, 1, 1));
@@ -152,7 +155,10 @@ fn reactive_fallback_condition_1_to_true() {
     let _c2 = condition(&mut reg, "C2", Failure);
     let a = async_action(&mut reg, "A", 100, Success);
     let mut tree = reg
-        .create_tree_from_text(&doc("<ReactiveFallback><C1/><C2/><A/></ReactiveFallback>"), None)
+        .create_tree_from_text(
+            &doc("<ReactiveFallback><C1/><C2/><A/></ReactiveFallback>"),
+            None,
+        )
         .unwrap();
     assert_eq!(tick_at(&mut tree, 0), Running);
     c1.set_result(Success);
@@ -205,14 +211,19 @@ fn parallel_negative_threshold_and_early_failure() {
     let _s = sync_action(&mut reg, "S", Success);
     let _f = sync_action(&mut reg, "F", Failure);
     let a = async_action(&mut reg, "A", 100, Success);
-    let xml = doc(r#"<Parallel success_count="-2" failure_count="2"><S/><A/><S name="S2"/></Parallel>"#);
+    let xml =
+        doc(r#"<Parallel success_count="-2" failure_count="2"><S/><A/><S name="S2"/></Parallel>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     assert_eq!(tick_at(&mut tree, 0), Success, "-2 of 3 children = 2");
     assert_eq!(a.halts(), 1);
 
     let xml = doc(r#"<Parallel success_count="-1" failure_count="3"><F/><A/><S/></Parallel>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
-    assert_eq!(tick_at(&mut tree, 0), Failure, "3 successes are no longer possible");
+    assert_eq!(
+        tick_at(&mut tree, 0),
+        Failure,
+        "3 successes are no longer possible"
+    );
 }
 
 /// BT.CPP `ParallelAll` (gtest_parallel `ParallelAll.FailingParallel`): all
@@ -248,7 +259,11 @@ fn if_then_else_picks_branch() {
     assert_eq!((then.ticks(), other.ticks()), (1, 1));
     let xml = doc("<IfThenElse><C/><Then/></IfThenElse>");
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
-    assert_eq!(tick_at(&mut tree, 0), Failure, "two children: a false condition fails");
+    assert_eq!(
+        tick_at(&mut tree, 0),
+        Failure,
+        "two children: a false condition fails"
+    );
 }
 
 /// BT.CPP `WhileDoElseTest.ConditionChanged`: the condition is re-checked
@@ -304,7 +319,8 @@ fn switch_picks_case_or_default() {
 fn sequence_of_skipped_children_is_skipped() {
     let mut reg = Registry::with_builtins();
     let a = sync_action(&mut reg, "A", Success);
-    let xml = doc(r#"<Sequence><Fallback _skipIf="true"><A/></Fallback><A _skipIf="true"/></Sequence>"#);
+    let xml =
+        doc(r#"<Sequence><Fallback _skipIf="true"><A/></Fallback><A _skipIf="true"/></Sequence>"#);
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
     tree.set_time(std::time::Duration::ZERO);
     assert_eq!(tree.tick_exactly_once().unwrap(), Skipped);

@@ -60,7 +60,10 @@ fn repeat_test() {
         .tick_while_running(&mut sim(), Duration::from_millis(10), Some(100))
         .unwrap();
     assert_eq!(status, Success);
-    assert_eq!(ticks, 5, "2 x (start + one tick per 10 ms of 20 ms) and the end");
+    assert_eq!(
+        ticks, 5,
+        "2 x (start + one tick per 10 ms of 20 ms) and the end"
+    );
     assert_eq!(asynchronous.halts(), 0);
 }
 

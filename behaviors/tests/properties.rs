@@ -96,22 +96,50 @@ fn tree_xml() -> impl Strategy<Value = String> {
         let children = prop::collection::vec(inner.clone(), 1..4).prop_map(|v| v.concat());
         let two_or_three = prop::collection::vec(inner.clone(), 2..4).prop_map(|v| v.concat());
         prop_oneof![
-            children.clone().prop_map(|c| format!("<Sequence>{c}</Sequence>")),
-            children.clone().prop_map(|c| format!("<SequenceWithMemory>{c}</SequenceWithMemory>")),
-            children.clone().prop_map(|c| format!("<Fallback>{c}</Fallback>")),
-            children.clone().prop_map(|c| format!("<ReactiveSequence>{c}</ReactiveSequence>")),
-            children.clone().prop_map(|c| format!("<ReactiveFallback>{c}</ReactiveFallback>")),
-            children.clone().prop_map(|c| format!("<Parallel success_count=\"1\">{c}</Parallel>")),
+            children
+                .clone()
+                .prop_map(|c| format!("<Sequence>{c}</Sequence>")),
+            children
+                .clone()
+                .prop_map(|c| format!("<SequenceWithMemory>{c}</SequenceWithMemory>")),
+            children
+                .clone()
+                .prop_map(|c| format!("<Fallback>{c}</Fallback>")),
+            children
+                .clone()
+                .prop_map(|c| format!("<ReactiveSequence>{c}</ReactiveSequence>")),
+            children
+                .clone()
+                .prop_map(|c| format!("<ReactiveFallback>{c}</ReactiveFallback>")),
+            children
+                .clone()
+                .prop_map(|c| format!("<Parallel success_count=\"1\">{c}</Parallel>")),
             children.prop_map(|c| format!("<ParallelAll>{c}</ParallelAll>")),
-            two_or_three.clone().prop_map(|c| format!("<IfThenElse>{c}</IfThenElse>")),
+            two_or_three
+                .clone()
+                .prop_map(|c| format!("<IfThenElse>{c}</IfThenElse>")),
             two_or_three.prop_map(|c| format!("<WhileDoElse>{c}</WhileDoElse>")),
-            inner.clone().prop_map(|c| format!("<Inverter>{c}</Inverter>")),
-            inner.clone().prop_map(|c| format!("<RetryUntilSuccessful num_attempts=\"2\">{c}</RetryUntilSuccessful>")),
-            inner.clone().prop_map(|c| format!("<Repeat num_cycles=\"2\">{c}</Repeat>")),
-            inner.clone().prop_map(|c| format!("<Timeout msec=\"15\">{c}</Timeout>")),
-            inner.clone().prop_map(|c| format!("<Delay delay_msec=\"5\">{c}</Delay>")),
-            inner.clone().prop_map(|c| format!("<KeepRunningUntilFailure>{c}</KeepRunningUntilFailure>")),
-            inner.clone().prop_map(|c| format!("<RunOnce>{c}</RunOnce>")),
+            inner
+                .clone()
+                .prop_map(|c| format!("<Inverter>{c}</Inverter>")),
+            inner.clone().prop_map(|c| format!(
+                "<RetryUntilSuccessful num_attempts=\"2\">{c}</RetryUntilSuccessful>"
+            )),
+            inner
+                .clone()
+                .prop_map(|c| format!("<Repeat num_cycles=\"2\">{c}</Repeat>")),
+            inner
+                .clone()
+                .prop_map(|c| format!("<Timeout msec=\"15\">{c}</Timeout>")),
+            inner
+                .clone()
+                .prop_map(|c| format!("<Delay delay_msec=\"5\">{c}</Delay>")),
+            inner
+                .clone()
+                .prop_map(|c| format!("<KeepRunningUntilFailure>{c}</KeepRunningUntilFailure>")),
+            inner
+                .clone()
+                .prop_map(|c| format!("<RunOnce>{c}</RunOnce>")),
             inner.prop_map(|c| format!("<ForceSuccess _while=\"go\">{c}</ForceSuccess>")),
         ]
     })

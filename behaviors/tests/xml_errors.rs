@@ -27,8 +27,14 @@ fn unknown_node_lists_close_matches_with_line_and_column() {
     let d = one(&reg, xml);
     assert_eq!((d.line, d.column), (3, 5));
     assert_eq!(d.node.as_deref(), Some("Sequnce"));
-    assert!(d.message.contains("did you mean 'Sequence'"), "{}", d.message);
-    assert!(d.to_string().starts_with("test.xml:3:5: node 'Sequnce': unknown node ID"));
+    assert!(
+        d.message.contains("did you mean 'Sequence'"),
+        "{}",
+        d.message
+    );
+    assert!(d
+        .to_string()
+        .starts_with("test.xml:3:5: node 'Sequnce': unknown node ID"));
 }
 
 #[test]
@@ -36,9 +42,21 @@ fn unknown_and_missing_ports() {
     let reg = Registry::with_builtins();
     let p = problems(&reg, &doc(r#"<Sleep msecs="10"/>"#));
     assert_eq!(p.len(), 2, "{p:#?}");
-    assert!(p.iter().any(|d| d.message.contains("unknown port 'msecs'") && d.message.contains("did you mean 'msec'")), "{p:#?}");
-    assert!(p.iter().any(|d| d.message.contains("missing port 'msec'") && d.message.contains("milliseconds")), "{p:#?}");
-    let d = one(&reg, &doc(r#"<RetryUntilSuccessful><AlwaysSuccess/></RetryUntilSuccessful>"#));
+    assert!(
+        p.iter().any(|d| d.message.contains("unknown port 'msecs'")
+            && d.message.contains("did you mean 'msec'")),
+        "{p:#?}"
+    );
+    assert!(
+        p.iter().any(
+            |d| d.message.contains("missing port 'msec'") && d.message.contains("milliseconds")
+        ),
+        "{p:#?}"
+    );
+    let d = one(
+        &reg,
+        &doc(r#"<RetryUntilSuccessful><AlwaysSuccess/></RetryUntilSuccessful>"#),
+    );
     assert!(d.message.contains("missing port 'num_attempts'"), "{d}");
 }
 
@@ -46,19 +64,31 @@ fn unknown_and_missing_ports() {
 fn bad_literals_name_port_type_and_range() {
     let reg = Registry::with_builtins();
     let d = one(&reg, &doc(r#"<Sleep msec="-5"/>"#));
-    assert!(d.message.contains("port 'msec'") && d.message.contains("negative"), "{d}");
-    let d = one(&reg, &doc(r#"<RunOnce then_skip="maybe"><AlwaysSuccess/></RunOnce>"#));
+    assert!(
+        d.message.contains("port 'msec'") && d.message.contains("negative"),
+        "{d}"
+    );
+    let d = one(
+        &reg,
+        &doc(r#"<RunOnce then_skip="maybe"><AlwaysSuccess/></RunOnce>"#),
+    );
     assert!(d.message.contains("boolean"), "{d}");
 }
 
 #[test]
 fn wrong_number_of_children() {
     let reg = Registry::with_builtins();
-    let d = one(&reg, &doc("<Inverter><AlwaysSuccess/><AlwaysFailure/></Inverter>"));
+    let d = one(
+        &reg,
+        &doc("<Inverter><AlwaysSuccess/><AlwaysFailure/></Inverter>"),
+    );
     assert!(d.message.contains("exactly 1 child, it has 2"), "{d}");
     let d = one(&reg, &doc("<IfThenElse><AlwaysSuccess/></IfThenElse>"));
     assert!(d.message.contains("2 to 3 children"), "{d}");
-    let d = one(&reg, &doc("<AlwaysSuccess><AlwaysFailure/></AlwaysSuccess>"));
+    let d = one(
+        &reg,
+        &doc("<AlwaysSuccess><AlwaysFailure/></AlwaysSuccess>"),
+    );
     assert!(d.message.contains("no children"), "{d}");
 }
 
@@ -71,8 +101,17 @@ fn recursive_and_missing_subtrees() {
     </root>"#;
     let p = problems(&reg, xml);
     assert!(!p.is_empty());
-    assert!(p.iter().all(|d| d.message.contains("recursive subtree")), "{p:#?}");
-    let d = one(&reg, &doc(r#"<SubTree ID="Serch"/>"#).replace("</root>", r#"<BehaviorTree ID="Search"><AlwaysSuccess/></BehaviorTree></root>"#));
+    assert!(
+        p.iter().all(|d| d.message.contains("recursive subtree")),
+        "{p:#?}"
+    );
+    let d = one(
+        &reg,
+        &doc(r#"<SubTree ID="Serch"/>"#).replace(
+            "</root>",
+            r#"<BehaviorTree ID="Search"><AlwaysSuccess/></BehaviorTree></root>"#,
+        ),
+    );
     assert!(d.message.contains("did you mean 'Search'"), "{d}");
 }
 
@@ -82,7 +121,11 @@ fn script_syntax_error_points_into_the_attribute() {
     let xml = "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\">\n<Script code=\"a := (1 + \"/>\n</BehaviorTree>\n</root>";
     let d = one(&reg, xml);
     assert_eq!(d.line, 3);
-    assert!(d.column > 14, "the column is inside the code, got {}", d.column);
+    assert!(
+        d.column > 14,
+        "the column is inside the code, got {}",
+        d.column
+    );
     assert!(d.message.contains("script syntax error"), "{d}");
     let d = one(&reg, &doc(r#"<AlwaysSuccess _skipIf="x =="/>"#));
     assert!(d.message.contains("_skipIf"), "{d}");
@@ -91,17 +134,24 @@ fn script_syntax_error_points_into_the_attribute() {
 #[test]
 fn malformed_xml_and_wrong_format() {
     let reg = Registry::with_builtins();
-    let d = one(&reg, "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\">\n<Sequence>\n</BehaviorTree></root>");
+    let d = one(
+        &reg,
+        "<root BTCPP_format=\"4\">\n<BehaviorTree ID=\"M\">\n<Sequence>\n</BehaviorTree></root>",
+    );
     assert!(d.message.contains("malformed"), "{d}");
     assert!(d.line >= 3);
-    let d = one(&reg, r#"<root BTCPP_format="3"><BehaviorTree ID="M"><AlwaysSuccess/></BehaviorTree></root>"#);
+    let d = one(
+        &reg,
+        r#"<root BTCPP_format="3"><BehaviorTree ID="M"><AlwaysSuccess/></BehaviorTree></root>"#,
+    );
     assert!(d.message.contains("format 4"), "{d}");
 }
 
 #[test]
 fn check_reports_every_problem_at_once() {
     let reg = Registry::with_builtins();
-    let xml = doc(r#"<Sequence><Sleep/><Foo/><Timeout msec="x"><AlwaysSuccess/></Timeout></Sequence>"#);
+    let xml =
+        doc(r#"<Sequence><Sleep/><Foo/><Timeout msec="x"><AlwaysSuccess/></Timeout></Sequence>"#);
     let p = problems(&reg, &xml);
     assert_eq!(p.len(), 3, "{p:#?}");
 }
@@ -138,11 +188,22 @@ fn tree_nodes_model_is_checked_against_the_registry() {
 #[test]
 fn groot_explicit_syntax_loads() {
     let reg = Registry::with_builtins();
-    let xml = doc(r#"<Control ID="Sequence" name="seq"><Action ID="Sleep" msec="0"/><Condition ID="ScriptCondition" code="true"/></Control>"#);
+    let xml = doc(
+        r#"<Control ID="Sequence" name="seq"><Action ID="Sleep" msec="0"/><Condition ID="ScriptCondition" code="true"/></Control>"#,
+    );
     let mut tree = reg.create_tree_from_text(&xml, None).unwrap();
-    assert_eq!(tick_at(&mut tree, 0), handsight_behaviors::tree::NodeStatus::Success);
-    let p = problems(&reg, &doc(r#"<Decorator ID="Sequence"><AlwaysSuccess/></Decorator>"#));
-    assert!(p[0].message.contains("is a Control, not a Decorator"), "{p:#?}");
+    assert_eq!(
+        tick_at(&mut tree, 0),
+        handsight_behaviors::tree::NodeStatus::Success
+    );
+    let p = problems(
+        &reg,
+        &doc(r#"<Decorator ID="Sequence"><AlwaysSuccess/></Decorator>"#),
+    );
+    assert!(
+        p[0].message.contains("is a Control, not a Decorator"),
+        "{p:#?}"
+    );
 }
 
 #[test]
@@ -152,5 +213,8 @@ fn unreadable_file_is_named() {
         .create_tree_from_file(Path::new("/nonexistent/tree.xml"), None)
         .unwrap_err()
         .to_string();
-    assert!(err.contains("/nonexistent/tree.xml") && err.contains("cannot read"), "{err}");
+    assert!(
+        err.contains("/nonexistent/tree.xml") && err.contains("cannot read"),
+        "{err}"
+    );
 }

@@ -9,7 +9,7 @@ use std::time::Duration;
 
 use handsight_behaviors::tree::leaves::StatefulAction;
 use handsight_behaviors::tree::{
-    NodeError, NodeStatus, Registry, SimClock, TickCtx, Tree, TransitionLog,
+    NodeError, NodeStatus, Registry, SimClock, TickCtx, TransitionLog, Tree,
 };
 
 /// What a test node does, shared with the test that drives it.
@@ -149,7 +149,8 @@ pub fn status_of(tree: &Tree, name: &str) -> NodeStatus {
 /// Every node's status is IDLE.
 pub fn all_idle(tree: &Tree) -> bool {
     let mut ok = true;
-    tree.root().visit(0, &mut |n, _| ok &= n.status() == NodeStatus::Idle);
+    tree.root()
+        .visit(0, &mut |n, _| ok &= n.status() == NodeStatus::Idle);
     ok
 }
 
