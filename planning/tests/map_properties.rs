@@ -1,0 +1,186 @@
+//! Properties of the voxel map under random frame sequences.
+
+mod common;
+
+use std::collections::HashMap;
+
+use common::{crossing_length, map};
+use handsight_planning::{Arm, HandSweep, ProximityRay, TactileFrame, VoxelMap, VoxelState};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use proptest::prelude::*;
+
+fn point() -> impl Strategy<Value = Point3<f64>> {
+    // A little beyond the map on every side, to exercise clipping.
+    (0.25..0.95f64, -0.45..0.45f64, -0.02..0.2f64).prop_map(|(x, y, z)| Point3::new(x, y, z))
+}
+
+fn direction() -> impl Strategy<Value = Vector3<f64>> {
+    (-1.0..1.0f64, -1.0..1.0f64, -1.0..1.0f64)
+        .prop_filter("non-zero", |(x, y, z)| x * x + y * y + z * z > 1e-4)
+        .prop_map(|(x, y, z)| Vector3::new(x, y, z))
+}
+
+fn ray() -> impl Strategy<Value = ProximityRay> {
+    (point(), direction(), proptest::option::of(0.0..0.05f64)).prop_map(
+        |(origin, direction, hit)| ProximityRay {
+            origin,
+            direction,
+            hit_distance_m: hit,
+        },
+    )
+}
+
+fn hand_pose() -> impl Strategy<Value = Isometry3<f64>> {
+    (point(), -3.2..3.2f64, -0.3..0.3f64).prop_map(|(p, yaw, roll)| {
+        Isometry3::from_parts(
+            Translation3::from(p.coords),
+            UnitQuaternion::from_euler_angles(roll, 0.0, yaw),
+        )
+    })
+}
+
+fn frame() -> impl Strategy<Value = TactileFrame> {
+    (
+        proptest::collection::vec(point(), 0..6),
+        proptest::collection::vec(ray(), 0..12),
+        proptest::option::of((
+            hand_pose(),
+            (-0.03..0.03f64, -0.03..0.03f64, -0.02..0.02f64),
+        )),
+    )
+        .prop_map(|(contacts, rays, sweep)| TactileFrame {
+            contacts,
+            rays,
+            sweep: sweep.map(|(from, (dx, dy, dz))| HandSweep {
+                from,
+                to: Isometry3::from_parts(
+                    Translation3::new(
+                        from.translation.x + dx,
+                        from.translation.y + dy,
+                        from.translation.z + dz,
+                    ),
+                    from.rotation,
+                ),
+            }),
+        })
+}
+
+#[derive(Debug, Clone)]
+enum Op {
+    Integrate(Vec<TactileFrame>),
+    Clear(Point3<f64>, Point3<f64>),
+}
+
+fn op() -> impl Strategy<Value = Op> {
+    prop_oneof![
+        4 => proptest::collection::vec(frame(), 1..3).prop_map(Op::Integrate),
+        1 => (point(), (0.0..0.15f64, 0.0..0.15f64, 0.0..0.1f64)).prop_map(|(a, (w, d, h))| {
+            Op::Clear(a, Point3::new(a.x + w, a.y + d, a.z + h))
+        }),
+    ]
+}
+
+/// What the map must hold: each contacted voxel's highest contact z.
+type Shadow = HashMap<usize, f64>;
+
+fn check(m: &VoxelMap, shadow: &Shadow) -> Result<(), TestCaseError> {
+    for (i, s) in m.states().iter().enumerate() {
+        match shadow.get(&i) {
+            Some(_) => prop_assert_eq!(*s, VoxelState::Contact, "voxel {} lost its contact", i),
+            None => prop_assert!(
+                *s != VoxelState::Contact,
+                "voxel {} is contact without a contact point",
+                i
+            ),
+        }
+    }
+    let g = m.grid();
+    let [nx, ny, _] = g.dims();
+    let mut columns: HashMap<(usize, usize), f64> = HashMap::new();
+    for (&i, &z) in shadow {
+        let [ix, iy, _] = g.unflat(i);
+        let e = columns.entry((ix, iy)).or_insert(f64::NEG_INFINITY);
+        *e = e.max(z);
+    }
+    for ix in 0..nx {
+        for iy in 0..ny {
+            prop_assert_eq!(
+                m.column_max_contact_z_m(ix, iy),
+                columns.get(&(ix, iy)).copied()
+            );
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Random frame sequences never turn a contact voxel free, never make a
+    /// voxel contact without a contact point, keep column heights exact, and
+    /// never lower coverage except after an explicit clear.
+    #[test]
+    fn frames_keep_contact_and_coverage_monotone(ops in proptest::collection::vec(op(), 1..12)) {
+        let mut m = map();
+        let mut shadow = Shadow::new();
+        let mut coverage = [0usize; 2];
+        for op in ops {
+            match op {
+                Op::Integrate(frames) => {
+                    m.integrate(&frames).unwrap();
+                    for f in &frames {
+                        for c in &f.contacts {
+                            if let Some(v) = m.grid().locate(c) {
+                                let e = shadow.entry(m.grid().flat(v)).or_insert(f64::NEG_INFINITY);
+                                *e = e.max(c.z);
+                            }
+                        }
+                    }
+                    let now = [m.coverage(Arm::Left).explored, m.coverage(Arm::Right).explored];
+                    prop_assert!(now[0] >= coverage[0] && now[1] >= coverage[1],
+                        "coverage fell from {:?} to {:?} without a clear", coverage, now);
+                    coverage = now;
+                }
+                Op::Clear(lo, hi) => {
+                    m.clear_region(&lo, &hi).unwrap();
+                    let g = m.grid().clone();
+                    shadow.retain(|&i, _| {
+                        let c = g.centre_m(g.unflat(i));
+                        !((lo.x..=hi.x).contains(&c.x) && (lo.y..=hi.y).contains(&c.y) && (lo.z..=hi.z).contains(&c.z))
+                    });
+                    coverage = [m.coverage(Arm::Left).explored, m.coverage(Arm::Right).explored];
+                }
+            }
+            check(&m, &shadow)?;
+        }
+    }
+
+    /// A ray without detection frees every voxel its first d_max crosses
+    /// and nothing it does not touch.
+    #[test]
+    fn a_ray_frees_exactly_the_voxels_it_crosses(r in ray()) {
+        let r = ProximityRay { hit_distance_m: None, ..r };
+        let mut m = map();
+        m.integrate(&[TactileFrame { rays: vec![r], ..Default::default() }]).unwrap();
+        let end = r.origin + r.direction.normalize() * 0.03;
+        let g = m.grid();
+        let s = g.voxel_size_m();
+        for (i, state) in m.states().iter().enumerate() {
+            let v = g.unflat(i);
+            let lo = g.voxel_min_m(v);
+            let hi = lo + Vector3::repeat(s);
+            let len = crossing_length(&r.origin, &end, &lo, &hi);
+            if len > 1e-9 {
+                prop_assert_eq!(*state, VoxelState::Free, "crossed voxel {:?} ({} m) not freed", v, len);
+            }
+            if *state == VoxelState::Free {
+                // Touches the segment (grazing voxels may or may not be freed).
+                let grown_lo = lo - Vector3::repeat(1e-9);
+                let grown_hi = hi + Vector3::repeat(1e-9);
+                prop_assert!(crossing_length(&r.origin, &end, &grown_lo, &grown_hi) > 0.0
+                    || (r.origin - end).norm() < 1e-12,
+                    "freed voxel {:?} is not on the ray", v);
+            }
+        }
+    }
+}

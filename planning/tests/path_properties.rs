@@ -1,0 +1,58 @@
+//! No planned path crosses a collision region below its height.
+
+use handsight_planning::{plan_zigzag, Arm, CollisionRegion, PlanningConfig, VoxelMap};
+use nalgebra::Point3;
+use proptest::prelude::*;
+
+const HAND: [f64; 3] = [0.02, 0.045, 0.08];
+
+fn region() -> impl Strategy<Value = CollisionRegion> {
+    (
+        0.3..0.9f64,
+        -0.4..0.4f64,
+        0.02..0.14f64,
+        0.02..0.14f64,
+        0.02..0.15f64,
+    )
+        .prop_map(|(x, y, w, d, h)| CollisionRegion {
+            min_m: Point3::new(x, y, 0.0),
+            max_m: Point3::new(x + w, y + d, h),
+            object: None,
+        })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+
+    #[test]
+    fn no_path_enters_a_region_below_its_height(
+        regions in proptest::collection::vec(region(), 1..4),
+        left in any::<bool>(),
+    ) {
+        let cfg = PlanningConfig::default();
+        let m = VoxelMap::new(&cfg.map, &cfg.hand).unwrap();
+        let arm = if left { Arm::Left } else { Arm::Right };
+        // The planner checks itself with parry and would return an error.
+        let plan = plan_zigzag(&m.arm_region(arm), &cfg, &regions).unwrap();
+        // An independent check, sampled every millimetre.
+        for w in plan.waypoints.windows(2) {
+            let (a, b) = (w[0].position_m, w[1].position_m);
+            let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
+            for k in 0..=n {
+                let p = a + (b - a) * (k as f64 / n as f64);
+                prop_assert!(p.z - HAND[2] >= 0.0, "below the table at {:?}", p);
+                for r in &regions {
+                    let over = p.x + HAND[0] > r.min_m.x && p.x - HAND[0] < r.max_m.x
+                        && p.y + HAND[1] > r.min_m.y && p.y - HAND[1] < r.max_m.y;
+                    prop_assert!(!over || p.z - HAND[2] >= r.max_m.z, "enters {:?} at {:?}", r, p);
+                }
+            }
+        }
+        // Smooth: no step steeper than the configured slope.
+        for w in plan.waypoints.windows(2) {
+            let (a, b) = (w[0].position_m, w[1].position_m);
+            let run = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+            prop_assert!((b.z - a.z).abs() <= cfg.zigzag.max_ramp_slope * run + 1e-9);
+        }
+    }
+}
