@@ -4,6 +4,7 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod forces;
 mod tree_command;
 
 /// handsight: robot task-level control with behaviour trees.
@@ -19,11 +20,14 @@ enum Command {
     /// Behaviour trees: run, check or show a BehaviorTree.CPP v4 XML file.
     #[command(subcommand)]
     Tree(tree_command::TreeCommand),
+    /// Solve one grasp force allocation (SOCP) given as JSON.
+    Forces(forces::ForcesArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
         Command::Tree(command) => tree_command::run(command),
+        Command::Forces(args) => forces::run(args),
     }
 }
