@@ -6,7 +6,8 @@
 //! side turned by `+a, -a, +2a, -2a, ...` (`a = repush_angle_rad`, up to
 //! half a turn), skipping any within `a / 2` of a side already used. The
 //! hand backs off by `repush_standoff_m`, moves round on a circle about the
-//! centre (keeping its orientation: a pure translation), then pushes in
+//! centre (keeping its orientation: a pure translation; the shorter way
+//! round unless only the longer one is clear), then pushes in
 //! over the standoff plus `push_distance_m`. A side whose back-off, arc or
 //! push would touch a known collision region (checked with parry) or leave
 //! the allowed area is skipped.
@@ -128,28 +129,30 @@ impl RepushPlanner {
             {
                 continue;
             }
-            let path = self.reposition(hand_m, centre_m, here, side, radius);
             let normal = Unit::new_normalize(Vector3::new(side.cos(), side.sin(), 0.0));
-            let start = *path.last().unwrap_or(hand_m);
-            let end = start
-                - normal.into_inner() * (self.cfg.repush_standoff_m + self.cfg.push_distance_m);
-            let mut all = path.clone();
-            all.push(end);
             let inside = |p: &Point3<f64>| {
                 allowed_xy_m.is_none_or(|[lo, hi]| {
                     p.x >= lo[0] && p.x <= hi[0] && p.y >= lo[1] && p.y <= hi[1]
                 })
             };
-            if !all.iter().all(inside) {
+            // The shorter way round first, then the longer.
+            let clear = [false, true].into_iter().find_map(|longer| {
+                let path = self.reposition(hand_m, centre_m, here, side, radius, longer);
+                let start = *path.last().unwrap_or(hand_m);
+                let end = start
+                    - normal.into_inner() * (self.cfg.repush_standoff_m + self.cfg.push_distance_m);
+                let mut all = path.clone();
+                all.push(end);
+                let ok = all.iter().all(inside)
+                    && self
+                        .hand
+                        .first_path_collision(&self.rotation, &all, regions)
+                        .is_none();
+                ok.then_some((path, start, end))
+            });
+            let Some((path, start, end)) = clear else {
                 continue;
-            }
-            if self
-                .hand
-                .first_path_collision(&self.rotation, &all, regions)
-                .is_some()
-            {
-                continue;
-            }
+            };
             self.sides_used_rad.push(side);
             self.repushes += 1;
             return Ok(RepushOutcome::Planned(RepushPlan {
@@ -169,7 +172,7 @@ impl RepushPlanner {
     }
 
     /// Back off radially to `radius`, then round the circle from `here` to
-    /// `side` the shorter way.
+    /// `side`, the shorter way or the longer.
     fn reposition(
         &self,
         hand_m: &Point3<f64>,
@@ -177,6 +180,7 @@ impl RepushPlanner {
         here: f64,
         side: f64,
         radius: f64,
+        longer: bool,
     ) -> Vec<Point3<f64>> {
         let at = |phi: f64| {
             Point3::new(
@@ -187,10 +191,11 @@ impl RepushPlanner {
         };
         let sweep = {
             let d = (side - here).rem_euclid(2.0 * PI);
-            if d > PI {
-                d - 2.0 * PI
+            let shorter = if d > PI { d - 2.0 * PI } else { d };
+            if longer {
+                shorter - 2.0 * PI * shorter.signum()
             } else {
-                d
+                shorter
             }
         };
         let n = (sweep.abs() / self.cfg.arc_step_rad).ceil().max(1.0) as usize;

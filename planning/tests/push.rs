@@ -1,0 +1,213 @@
+//! Push and re-push directions on a box and a cylinder.
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use handsight_planning::{
+    plan_push, CollisionRegion, HandShape, NormalSource, PushConfig, RepushOutcome, RepushPlanner,
+};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
+
+const HX: f64 = 0.02;
+
+/// A face patch of an axis-aligned box 10 x 6 x 8 cm centred at (0.6, 0):
+/// the contacts a hand on side `side` (+x, -x, +y, -y) would feel, and the
+/// hand's centre just outside it (slightly higher than the patch).
+fn box_side(side: [f64; 2]) -> (Point3<f64>, Vec<Point3<f64>>) {
+    let (c, half) = ([0.6, 0.0], [0.05, 0.03]);
+    let face = [c[0] + side[0] * half[0], c[1] + side[1] * half[1]];
+    let hand = Point3::new(face[0] + side[0] * HX, face[1] + side[1] * HX, 0.085);
+    let tangent = [-side[1], side[0]];
+    let mut pts = Vec::new();
+    for i in -3..=3 {
+        for k in 0..5 {
+            let t = 0.01 * i as f64;
+            pts.push(Point3::new(
+                face[0] + tangent[0] * t,
+                face[1] + tangent[1] * t,
+                0.01 + 0.015 * k as f64,
+            ));
+        }
+    }
+    (hand, pts)
+}
+
+/// Contacts on a cylinder (radius 4 cm at (0.6, 0)) within 30 degrees of
+/// `angle`, and a hand just outside.
+fn cylinder_side(angle: f64) -> (Point3<f64>, Vec<Point3<f64>>) {
+    let r = 0.04;
+    let hand = Point3::new(0.6 + (r + HX) * angle.cos(), (r + HX) * angle.sin(), 0.085);
+    let mut pts = Vec::new();
+    for i in -3..=3 {
+        let a = angle + (i as f64) * (PI / 6.0) / 3.0;
+        for k in 0..4 {
+            pts.push(Point3::new(
+                0.6 + r * a.cos(),
+                r * a.sin(),
+                0.02 * (k + 1) as f64,
+            ));
+        }
+    }
+    (hand, pts)
+}
+
+#[test]
+fn pushes_go_into_each_side_of_a_box() {
+    let cfg = PushConfig::default();
+    for side in [[1.0, 0.0], [-1.0, 0.0], [0.0, 1.0], [0.0, -1.0]] {
+        let (hand, contacts) = box_side(side);
+        let p = plan_push(&hand, &contacts, None, &cfg).unwrap();
+        assert_eq!(p.normal_source, NormalSource::Contacts);
+        let want = Vector3::new(-side[0], -side[1], 0.0);
+        assert!(
+            (p.direction().into_inner() - want).norm() < 1e-9,
+            "{side:?}: {:?}",
+            p.direction()
+        );
+        assert!((p.distance_m() - cfg.push_distance_m).abs() < 1e-12);
+        assert_eq!(p.end_m.z, hand.z, "the push stays in the table plane");
+        assert_eq!(p.max_force_n, cfg.max_force_n);
+    }
+}
+
+#[test]
+fn pushes_go_towards_a_cylinders_axis_from_any_side() {
+    let cfg = PushConfig::default();
+    for k in 0..12 {
+        let angle = k as f64 * PI / 6.0;
+        let (hand, contacts) = cylinder_side(angle);
+        let p = plan_push(&hand, &contacts, None, &cfg).unwrap();
+        let want = -Vector3::new(angle.cos(), angle.sin(), 0.0);
+        assert!(
+            (p.direction().into_inner() - want).norm() < 1e-9,
+            "angle {angle}"
+        );
+        // Pushing along it moves the hand straight at the axis.
+        let to_axis = Vector3::new(0.6 - hand.x, -hand.y, 0.0).normalize();
+        assert!(p.direction().dot(&to_axis) > 1.0 - 1e-9);
+    }
+}
+
+fn angle_between(a: f64, b: f64) -> f64 {
+    let d = (a - b).rem_euclid(2.0 * PI);
+    d.min(2.0 * PI - d)
+}
+
+#[test]
+fn three_re_pushes_come_from_three_new_sides_then_stop() {
+    let cfg = PushConfig::default();
+    let (hand, contacts) = box_side([-1.0, 0.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    let hand_shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    let mut planner =
+        RepushPlanner::new(&first, hand_shape, UnitQuaternion::identity(), &cfg).unwrap();
+    // The box slid along with the push: its centre moved 5 cm in +x.
+    let centre = Point3::new(0.65, 0.0, 0.085);
+    let mut at = first.end_m;
+    let mut sides = vec![PI];
+    for _ in 0..3 {
+        match planner.next(&at, &centre, &[], None).unwrap() {
+            RepushOutcome::Planned(plan) => {
+                // It starts where the hand is and goes round at a constant radius.
+                assert_eq!(plan.reposition_m[0], at);
+                let radius =
+                    |p: &Point3<f64>| ((p.x - centre.x).powi(2) + (p.y - centre.y).powi(2)).sqrt();
+                let r = radius(&plan.reposition_m[1]);
+                assert!(plan.reposition_m[1..]
+                    .iter()
+                    .all(|p| (radius(p) - r).abs() < 1e-9));
+                // The push aims at the centre from the new side.
+                let to_centre = (centre - plan.push.start_m).normalize();
+                assert!(plan.push.direction().dot(&to_centre) > 1.0 - 1e-9);
+                for s in &sides {
+                    assert!(
+                        angle_between(*s, plan.side_rad) >= FRAC_PI_2 - 1e-9,
+                        "side reused"
+                    );
+                }
+                sides.push(plan.side_rad);
+                at = plan.push.end_m;
+            }
+            other => panic!("expected a re-push, got {other:?}"),
+        }
+    }
+    assert_eq!(
+        planner.next(&at, &centre, &[], None).unwrap(),
+        RepushOutcome::LimitReached
+    );
+    assert_eq!(planner.sides_used_rad().len(), 4);
+}
+
+#[test]
+fn re_pushes_never_pass_through_a_known_collision_region() {
+    let cfg = PushConfig::default();
+    let (hand, contacts) = box_side([-1.0, 0.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    let shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    let mut planner = RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg).unwrap();
+    // The box slid 5 cm with the push.
+    let centre = Point3::new(0.65, 0.0, 0.085);
+    // A tall neighbour 5 cm off the box's -y face: the hand cannot stand on
+    // that side (turning +90 degrees from the -x side), and reaching the far
+    // (+x) side the short way would pass it, so that side is reached the
+    // long way round.
+    let blocker = CollisionRegion {
+        min_m: Point3::new(0.60, -0.13, 0.0),
+        max_m: Point3::new(0.70, -0.08, 0.2),
+        object: None,
+    };
+    let mut used = Vec::new();
+    loop {
+        match planner
+            .next(&first.end_m, &centre, &[blocker], None)
+            .unwrap()
+        {
+            RepushOutcome::Planned(plan) => {
+                let mut path = plan.reposition_m.clone();
+                path.push(plan.push.end_m);
+                assert_eq!(
+                    shape.first_path_collision(&UnitQuaternion::identity(), &path, &[blocker]),
+                    None
+                );
+                used.push(plan.side_rad);
+            }
+            RepushOutcome::NoFreeSide | RepushOutcome::LimitReached => break,
+        }
+    }
+    assert_eq!(used.len(), 2, "the two unblocked sides: {used:?}");
+    assert!(
+        used.iter().all(|s| angle_between(*s, -FRAC_PI_2) > 1e-6),
+        "the blocked side was used"
+    );
+}
+
+#[test]
+fn no_free_side_when_every_side_is_blocked_or_outside_the_area() {
+    let cfg = PushConfig::default();
+    let (hand, contacts) = box_side([-1.0, 0.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    let shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    let mut planner = RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg).unwrap();
+    let centre = Point3::new(0.6, 0.0, 0.085);
+    // Only a strip narrower than the circle round the object is allowed.
+    let area = Some([[0.4, -0.02], [0.7, 0.02]]);
+    assert_eq!(
+        planner.next(&first.end_m, &centre, &[], area).unwrap(),
+        RepushOutcome::NoFreeSide
+    );
+}
+
+#[test]
+fn the_degenerate_normal_falls_back_to_the_approach_direction() {
+    let cfg = PushConfig::default();
+    let hand = Point3::new(0.6, 0.0, 0.12);
+    let below = vec![Point3::new(0.6, 0.0, 0.04), Point3::new(0.601, 0.0, 0.04)];
+    let p = plan_push(&hand, &below, Some(&Vector3::new(1.0, 0.0, -0.1)), &cfg).unwrap();
+    assert_eq!(p.normal_source, NormalSource::ApproachDirection);
+    assert!(p.direction().dot(&Vector3::x()) > 0.99);
+}
