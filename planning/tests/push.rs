@@ -160,22 +160,17 @@ fn re_pushes_never_pass_through_a_known_collision_region() {
         object: None,
     };
     let mut used = Vec::new();
-    loop {
-        match planner
-            .next(&first.end_m, &centre, &[blocker], None)
-            .unwrap()
-        {
-            RepushOutcome::Planned(plan) => {
-                let mut path = plan.reposition_m.clone();
-                path.push(plan.push.end_m);
-                assert_eq!(
-                    shape.first_path_collision(&UnitQuaternion::identity(), &path, &[blocker]),
-                    None
-                );
-                used.push(plan.side_rad);
-            }
-            RepushOutcome::NoFreeSide | RepushOutcome::LimitReached => break,
-        }
+    while let RepushOutcome::Planned(plan) = planner
+        .next(&first.end_m, &centre, &[blocker], None)
+        .unwrap()
+    {
+        let mut path = plan.reposition_m.clone();
+        path.push(plan.push.end_m);
+        assert_eq!(
+            shape.first_path_collision(&UnitQuaternion::identity(), &path, &[blocker]),
+            None
+        );
+        used.push(plan.side_rad);
     }
     assert_eq!(used.len(), 2, "the two unblocked sides: {used:?}");
     assert!(
