@@ -16,11 +16,21 @@ pub fn traverse_segment(
     p1: &Point3<f64>,
     mut visit: impl FnMut(VoxelIndex),
 ) {
-    let s = grid.voxel_size_m();
+    // One division per axis: everything below multiplies by reciprocals.
+    let inv_s = 1.0 / grid.voxel_size_m();
     let o = grid.origin_m();
     let dims = grid.dims();
-    let u0 = [(p0.x - o.x) / s, (p0.y - o.y) / s, (p0.z - o.z) / s];
-    let d = [(p1.x - p0.x) / s, (p1.y - p0.y) / s, (p1.z - p0.z) / s];
+    let u0 = [
+        (p0.x - o.x) * inv_s,
+        (p0.y - o.y) * inv_s,
+        (p0.z - o.z) * inv_s,
+    ];
+    let d = [
+        (p1.x - p0.x) * inv_s,
+        (p1.y - p0.y) * inv_s,
+        (p1.z - p0.z) * inv_s,
+    ];
+    let inv_d = d.map(|x| if x == 0.0 { 0.0 } else { 1.0 / x });
     // Clip the parameter t in [0, 1] to the grid box [0, n] on every axis.
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
     for a in 0..3 {
@@ -30,8 +40,8 @@ pub fn traverse_segment(
                 return;
             }
         } else {
-            let ta = (0.0 - u0[a]) / d[a];
-            let tb = (n - u0[a]) / d[a];
+            let ta = -u0[a] * inv_d[a];
+            let tb = (n - u0[a]) * inv_d[a];
             let (lo, hi) = if ta < tb { (ta, tb) } else { (tb, ta) };
             t0 = t0.max(lo);
             t1 = t1.min(hi);
@@ -55,12 +65,12 @@ pub fn traverse_segment(
         v[a] = cell.clamp(0, n - 1);
         if d[a] > 0.0 {
             step[a] = 1;
-            t_max[a] = ((v[a] + 1) as f64 - u0[a]) / d[a];
-            t_delta[a] = 1.0 / d[a];
+            t_max[a] = ((v[a] + 1) as f64 - u0[a]) * inv_d[a];
+            t_delta[a] = inv_d[a];
         } else if d[a] < 0.0 {
             step[a] = -1;
-            t_max[a] = (v[a] as f64 - u0[a]) / d[a];
-            t_delta[a] = -1.0 / d[a];
+            t_max[a] = (v[a] as f64 - u0[a]) * inv_d[a];
+            t_delta[a] = -inv_d[a];
         }
     }
     loop {
