@@ -8,7 +8,7 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d::query::{self, ShapeCastOptions};
 use parry3d::shape::Cuboid;
 
-use crate::{HandConfig, ObjectId};
+use crate::{HandConfig, ObjectId, PlanningError};
 
 /// A box the hand must not enter: a non-target object grown by the margin,
 /// from the table up to its highest contact plus the margin.
@@ -23,6 +23,39 @@ pub struct CollisionRegion {
 }
 
 impl CollisionRegion {
+    /// Checks that every corner is finite and `min_m <= max_m`; `what`
+    /// names the region in the error.
+    pub fn validate(&self, what: &str) -> Result<(), PlanningError> {
+        let finite = self
+            .min_m
+            .iter()
+            .chain(self.max_m.iter())
+            .all(|x| x.is_finite());
+        if !finite {
+            return Err(PlanningError::NonFinite {
+                what: what.to_string(),
+            });
+        }
+        for k in 0..3 {
+            if self.min_m[k] > self.max_m[k] {
+                return Err(PlanningError::InvalidInput {
+                    what: format!("{what} min_m[{k}]"),
+                    value: self.min_m[k].to_string(),
+                    range: "at most max_m on the same axis",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Validates a list of regions, naming the first bad one.
+    pub fn validate_all(regions: &[CollisionRegion]) -> Result<(), PlanningError> {
+        regions
+            .iter()
+            .enumerate()
+            .try_for_each(|(i, r)| r.validate(&format!("collision region {i}")))
+    }
+
     /// The region's top.
     pub fn height_m(&self) -> f64 {
         self.max_m.z

@@ -99,6 +99,7 @@ pub fn synthesize_bimanual_grasp(
     cfg: &PlanningConfig,
 ) -> Result<GraspSynthesis, PlanningError> {
     cfg.validate()?;
+    CollisionRegion::validate_all(regions)?;
     if cloud.is_empty() {
         return Err(PlanningError::Empty {
             what: "object point cloud",

@@ -102,6 +102,7 @@ impl RepushPlanner {
                 return Err(PlanningError::NonFinite { what: what.into() });
             }
         }
+        CollisionRegion::validate_all(regions)?;
         if self.repushes >= self.cfg.max_repushes {
             return Ok(RepushOutcome::LimitReached);
         }

@@ -178,6 +178,7 @@ impl ArmSearch {
                 what: "replan hand position".into(),
             });
         }
+        CollisionRegion::validate_all(regions)?;
         let lanes = self.lane_path(regions)?;
         let Some(first) = lanes.first() else {
             self.waypoints = Vec::new();

@@ -215,6 +215,7 @@ pub fn plan_zigzag(
     regions: &[CollisionRegion],
 ) -> Result<ZigzagPlan, PlanningError> {
     cfg.validate()?;
+    CollisionRegion::validate_all(regions)?;
     let hand = HandShape::from_config(&cfg.hand);
     let yaw = arm_yaw(region.arm, cfg);
     let fp = footprint(&hand, yaw);

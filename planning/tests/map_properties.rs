@@ -155,6 +155,36 @@ proptest! {
         }
     }
 
+    /// The sweep is conservative: every voxel it frees has its centre
+    /// inside the hand box somewhere on the interpolated motion.
+    #[test]
+    fn a_sweep_frees_only_space_the_hand_passed_through(
+        from in hand_pose(),
+        d in (-0.04..0.04f64, -0.04..0.04f64, -0.03..0.03f64),
+        turn in (-0.6..0.6f64, -0.3..0.3f64),
+    ) {
+        let to = Isometry3::from_parts(
+            Translation3::new(from.translation.x + d.0, from.translation.y + d.1, from.translation.z + d.2),
+            UnitQuaternion::from_euler_angles(turn.1, 0.0, turn.0) * from.rotation,
+        );
+        let mut m = map();
+        m.integrate(&[TactileFrame { sweep: Some(HandSweep { from, to }), ..Default::default() }]).unwrap();
+        let h = m.hand_half_extents_m();
+        let g = m.grid();
+        let poses: Vec<_> = (0..=400).map(|k| from.lerp_slerp(&to, k as f64 / 400.0)).collect();
+        for (i, state) in m.states().iter().enumerate() {
+            if *state != VoxelState::Free {
+                continue;
+            }
+            let c = g.centre_m(g.unflat(i));
+            let inside = poses.iter().any(|p| {
+                let q = p.inverse_transform_point(&c);
+                q.x.abs() <= h.x + 5e-4 && q.y.abs() <= h.y + 5e-4 && q.z.abs() <= h.z + 5e-4
+            });
+            prop_assert!(inside, "voxel centre {:?} freed but never inside the hand", c);
+        }
+    }
+
     /// A ray without detection frees every voxel its first d_max crosses
     /// and nothing it does not touch.
     #[test]

@@ -307,3 +307,16 @@ fn a_search_past_an_obstacle_still_ends_with_a_clear_verdict() {
         other => panic!("expected an exhausted search, got {other:?}"),
     }
 }
+
+#[test]
+fn a_malformed_collision_region_is_an_error() {
+    let c = cfg();
+    let m = map();
+    let bad = CollisionRegion {
+        min_m: Point3::new(0.5, 0.0, 0.0),
+        max_m: Point3::new(0.4, 0.1, f64::NAN),
+        object: None,
+    };
+    let e = plan_zigzag(&m.arm_region(Arm::Left), &c, &[bad]).unwrap_err();
+    assert!(e.to_string().contains("collision region 0"), "{e}");
+}
