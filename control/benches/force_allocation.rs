@@ -3,7 +3,6 @@
 
 #[path = "../tests/common/mod.rs"]
 mod common;
-
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use handsight_control::{
     AllocationConfig, AllocationOutcome, ForceAllocator, FrictionModel, GraspProblem,

@@ -9,7 +9,7 @@
 //! | --- | --- | --- |
 //! | 6 | zero | `G f = -w_ext` (force, then torque about the object centre) |
 //! | 3 per contact | second-order | `(mu f_n, f_t1, f_t2)` (or `sides` nonnegative rows of a pyramid) |
-//! | 1 per contact | nonnegative | `f_n - f_min >= 0` |
+//! | 1 per contact | nonnegative | `f_n - f_min >= 0` (only if `f_min > 0` when built: the cone already gives `f_n >= 0`) |
 //! | 1 per contact | nonnegative | `f_max,i - f_n >= 0` |
 //! | 1 per contact | nonnegative | `t - f_n >= 0` (only for [`Objective::MinMaxNormal`]) |
 //!
@@ -196,6 +196,7 @@ pub struct HandForce {
 /// A built Clarabel problem for one set of contacts, solved and re-solved
 /// as the wrench, the bounds or the contact geometry change.
 pub struct ForceAllocator {
+    config: AllocationConfig,
     problem: GraspProblem,
     frames: Vec<Matrix3<f64>>,
     layout: Layout,
@@ -212,6 +213,7 @@ struct Layout {
     friction_rows_per_contact: usize,
     pyramid: bool,
     epigraph: bool,
+    lower_bounds: bool,
     lower_row: usize,
     upper_row: usize,
     epigraph_row: usize,
@@ -227,8 +229,11 @@ impl Layout {
             FrictionModel::Pyramid { sides } => (sides, true),
         };
         let epigraph = problem.objective == Objective::MinMaxNormal;
+        // With f_min = 0 the cone alone keeps f_n >= 0: the rows would be
+        // redundant, and leaving them out saves a row per contact.
+        let lower_bounds = problem.min_normal_force_n > 0.0;
         let lower_row = 6 + friction_rows_per_contact * contacts;
-        let upper_row = lower_row + contacts;
+        let upper_row = lower_row + if lower_bounds { contacts } else { 0 };
         let epigraph_row = upper_row + contacts;
         let rows = epigraph_row + if epigraph { contacts } else { 0 };
         let columns = 3 * contacts + usize::from(epigraph);
@@ -237,6 +242,7 @@ impl Layout {
             friction_rows_per_contact,
             pyramid,
             epigraph,
+            lower_bounds,
             lower_row,
             upper_row,
             epigraph_row,
@@ -273,6 +279,7 @@ impl ForceAllocator {
         let solver = DefaultSolver::new(&p, &q, &a, &b, &cones, config.solver_settings())
             .map_err(|e| ControlError::Solver(e.to_string()))?;
         Ok(Self {
+            config: config.clone(),
             problem: problem.clone(),
             frames,
             layout,
@@ -323,7 +330,10 @@ impl ForceAllocator {
             .map_err(|e| ControlError::Solver(e.to_string()))
     }
 
-    /// Changes the normal-force bounds of every contact; a data update.
+    /// Changes the normal-force bounds of every contact; a data update,
+    /// except when a solver built for `min_normal_force_n = 0` (which
+    /// leaves the redundant lower-bound rows out) gets a positive one: then
+    /// it is rebuilt.
     pub fn update_bounds(
         &mut self,
         min_normal_force_n: f64,
@@ -334,6 +344,12 @@ impl ForceAllocator {
         candidate.min_normal_force_n = min_normal_force_n;
         candidate.max_normal_force_n = max_normal_force_n;
         candidate.validate()?;
+        if min_normal_force_n > 0.0 && !self.layout.lower_bounds {
+            // Built for f_min = 0 without the lower-bound rows: the
+            // structure changes, so this one update is a rebuild.
+            *self = Self::new(&candidate, &self.config)?;
+            return Ok(());
+        }
         self.problem = candidate;
         self.b = b_vector(&self.problem, &self.layout);
         self.solver
@@ -477,7 +493,9 @@ fn a_pattern(layout: &Layout) -> (Vec<usize>, Vec<usize>) {
                 rowval.push(first + component);
             }
             if component == 0 {
-                rowval.push(layout.lower_row + i);
+                if layout.lower_bounds {
+                    rowval.push(layout.lower_row + i);
+                }
                 rowval.push(layout.upper_row + i);
                 if layout.epigraph {
                     rowval.push(layout.epigraph_row + i);
@@ -520,7 +538,9 @@ fn a_values(problem: &GraspProblem, frames: &[Matrix3<f64>], layout: &Layout) ->
                 }
             }
             if component == 0 {
-                values.push(-1.0);
+                if layout.lower_bounds {
+                    values.push(-1.0);
+                }
                 values.push(1.0);
                 if layout.epigraph {
                     values.push(1.0);
@@ -542,7 +562,9 @@ fn b_vector(problem: &GraspProblem, layout: &Layout) -> Vec<f64> {
         b[row] = -w[row];
     }
     for i in 0..layout.contacts {
-        b[layout.lower_row + i] = -problem.min_normal_force_n;
+        if layout.lower_bounds {
+            b[layout.lower_row + i] = -problem.min_normal_force_n;
+        }
         b[layout.upper_row + i] = problem.contact_max_normal_force_n(i);
     }
     b

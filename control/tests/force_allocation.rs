@@ -134,6 +134,7 @@ fn bad_problems_are_errors_naming_the_field() {
 fn assert_kkt(allocator: &ForceAllocator, forces: &GraspForces) {
     let problem = allocator.problem();
     let k = problem.contacts.len();
+    assert_eq!(problem.objective, Objective::MinSumSquares);
     let (_x, z) = allocator.raw_solution();
     let lambda_f = Vector3::new(z[0], z[1], z[2]);
     let lambda_t = Vector3::new(z[3], z[4], z[5]);
@@ -149,8 +150,14 @@ fn assert_kkt(allocator: &ForceAllocator, forces: &GraspForces) {
         let f = forces.contact_forces_n[i];
         let mu = contact.friction_coefficient;
         let cone_dual = Vector3::new(z[6 + 3 * i], z[7 + 3 * i], z[8 + 3 * i]);
-        let lower_dual = z[6 + 3 * k + i];
-        let upper_dual = z[6 + 4 * k + i];
+        // Rows: 6 equalities, 3 per cone, then the lower bounds (left out
+        // when built with f_min = 0), then the upper bounds.
+        let has_lower_rows = z.len() == 6 + 5 * k;
+        let (lower_dual, upper_dual) = if has_lower_rows {
+            (z[6 + 3 * k + i], z[6 + 4 * k + i])
+        } else {
+            (0.0, z[6 + 3 * k + i])
+        };
         // Dual feasibility: the second-order cone is self-dual.
         assert!(
             cone_dual.x + 1e-7 >= cone_dual.yz().norm(),
@@ -289,6 +296,35 @@ fn updating_the_data_gives_what_a_rebuild_gives() {
         panic!()
     };
     assert_same(&updated, &solved(&moved));
+}
+
+#[test]
+fn a_positive_lower_bound_after_building_with_none_still_binds() {
+    let config = AllocationConfig::default();
+    let problem = common::two_hand_box(8);
+    assert_eq!(problem.min_normal_force_n, 0.0);
+    let mut allocator = ForceAllocator::new(&problem, &config).unwrap();
+    allocator.solve();
+    allocator.update_bounds(2.0, 25.0).unwrap();
+    let AllocationOutcome::Solved(forces) = allocator.solve().outcome else {
+        panic!()
+    };
+    assert!(
+        forces.normal_forces_n.iter().all(|f| *f >= 2.0 - 1e-6),
+        "{:?}",
+        forces.normal_forces_n
+    );
+    assert_kkt(&allocator, &forces);
+    // And back to zero: a plain update of the rows now present.
+    allocator.update_bounds(0.0, 25.0).unwrap();
+    let AllocationOutcome::Solved(forces) = allocator.solve().outcome else {
+        panic!()
+    };
+    let mut fresh = ForceAllocator::new(&problem, &config).unwrap();
+    let AllocationOutcome::Solved(expected) = fresh.solve().outcome else {
+        panic!()
+    };
+    assert_same(&forces, &expected);
 }
 
 #[test]
