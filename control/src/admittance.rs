@@ -329,3 +329,43 @@ fn clamp_norm(v: Vector3<f64>, limit: f64) -> Vector3<f64> {
         v
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn changing_the_task_frame_keeps_the_world_deviation() {
+        let config = AdmittanceConfig {
+            wrench_source: WrenchSource::Skin,
+            stiffness_n_per_m: [10.0, 200.0, 50.0],
+            ..Default::default()
+        };
+        let mut admittance = Admittance::new(config).unwrap();
+        let mut input = AdmittanceInput::at_rest(0.01);
+        input.skin_wrench = Some(Wrench::new(Vector3::new(1.0, 2.0, 0.0), Vector3::zeros()));
+        for _ in 0..50 {
+            admittance.step(&input).unwrap();
+        }
+        let world = |a: &Admittance| {
+            a.world_from_task * Vector3::new(a.deviation[0], a.deviation[1], a.deviation[2])
+        };
+        let before = world(&admittance);
+        let output = admittance.output();
+        admittance.set_task_frame(task_frame_along(&Unit::new_normalize(Vector3::new(
+            0.0, 1.0, 1.0,
+        ))));
+        assert!((world(&admittance) - before).norm() < 1e-15);
+        let next = admittance.step(&input).unwrap();
+        assert!((next.linear - output.linear).norm() <= 1.0 * 0.01 + 1e-12);
+    }
+
+    #[test]
+    fn the_task_frame_x_axis_is_the_direction() {
+        for d in [Vector3::x(), -Vector3::x(), Vector3::new(0.3, -2.0, 0.5)] {
+            let direction = Unit::new_normalize(d);
+            let frame = task_frame_along(&direction);
+            assert!((frame * Vector3::x() - direction.into_inner()).norm() < 1e-12);
+        }
+    }
+}

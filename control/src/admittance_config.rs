@@ -25,7 +25,8 @@ pub enum WrenchSource {
 ///
 /// Damping is `D = max(2 zeta sqrt(M K), D_min)`: with `K = 0` the ratio
 /// means nothing and the floor `D_min` (> 0) damps the axis, giving a
-/// velocity time constant `M / D_min`.
+/// velocity time constant `M / D_min`. For a fixed damping `D`, set the
+/// ratio to 0 and the floor to `D`.
 ///
 /// The papers give none of these numbers (paper 003 cites an admittance
 /// framework without its gains); the defaults describe a soft, well-damped
