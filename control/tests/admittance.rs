@@ -85,12 +85,12 @@ fn step_response_of_every_axis_matches_the_closed_form() {
     let fine = step_errors(0.001);
     for axis in 0..6 {
         assert!(
-            coarse[axis] < 1e-2,
+            coarse[axis] < 2e-3,
             "axis {axis} at 100 Hz: error {}",
             coarse[axis]
         );
         assert!(
-            fine[axis] < 1e-4,
+            fine[axis] < 2e-5,
             "axis {axis} at 1 kHz: error {}",
             fine[axis]
         );
