@@ -93,6 +93,29 @@ fn bench(c: &mut Criterion) {
     let per_frame = updates as f64 / frames.len() as f64;
     eprintln!("voxel updates per frame (2 x 44 cells): {per_frame:.1}");
 
+    // The machine is shared, so wall time includes waiting for a core.
+    // Linux's per-thread scheduler statistics give the CPU time actually
+    // spent, which is what "frames per second on one core" asks for.
+    let on_cpu_ns = || {
+        std::fs::read_to_string("/proc/thread-self/schedstat")
+            .ok()
+            .and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+    };
+    let n = 200_000;
+    let (cpu0, wall0) = (on_cpu_ns(), std::time::Instant::now());
+    for k in 0..n {
+        black_box(map.integrate(black_box(&frames[k % frames.len()])).unwrap());
+    }
+    let wall_ns = wall0.elapsed().as_nanos() as f64 / n as f64;
+    if let (Some(a), Some(b)) = (cpu0, on_cpu_ns()) {
+        let cpu_ns = (b - a) as f64 / n as f64;
+        eprintln!(
+            "{n} frames: {cpu_ns:.0} ns on-CPU per frame ({:.0} frames/s, {:.1} M voxel updates/s per core), {wall_ns:.0} ns wall",
+            1e9 / cpu_ns,
+            per_frame * 1e3 / cpu_ns
+        );
+    }
+
     let mut g = c.benchmark_group("map_integrate");
     g.throughput(Throughput::Elements(1));
     let mut i = 0;

@@ -57,11 +57,12 @@ pub fn traverse_segment(
     for a in 0..3 {
         let ua = u0[a] + t0 * d[a];
         let n = dims[a] as i64;
-        let cell = if d[a] < 0.0 {
-            ua.ceil() as i64 - 1
-        } else {
-            ua.floor() as i64
-        };
+        // floor and ceil without a libm call (the baseline x86-64 target has
+        // no rounding instruction); |ua| is small after clipping.
+        let trunc = ua as i64;
+        let floor = trunc - i64::from(ua < trunc as f64);
+        let ceil = trunc + i64::from(ua > trunc as f64);
+        let cell = if d[a] < 0.0 { ceil - 1 } else { floor };
         v[a] = cell.clamp(0, n - 1);
         if d[a] > 0.0 {
             step[a] = 1;
