@@ -67,7 +67,20 @@ impl RepushPlanner {
         cfg: &PushConfig,
     ) -> Result<Self, PlanningError> {
         cfg.validate()?;
-        let side = first.normal.y.atan2(first.normal.x);
+        let n = first.normal;
+        if !n.iter().all(|x| x.is_finite()) {
+            return Err(PlanningError::NonFinite {
+                what: "first push normal".into(),
+            });
+        }
+        if n.z.abs() > 1e-9 {
+            return Err(PlanningError::InvalidInput {
+                what: "first push normal z".into(),
+                value: n.z.to_string(),
+                range: "0 (a normal in the table plane)",
+            });
+        }
+        let side = n.y.atan2(n.x);
         Ok(Self {
             cfg: cfg.clone(),
             hand,

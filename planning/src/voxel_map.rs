@@ -94,14 +94,15 @@ impl VoxelMap {
         self.collision_margin_m
     }
 
-    /// State of one voxel.
-    pub fn state(&self, v: VoxelIndex) -> VoxelState {
-        self.states[self.grid.flat(v)]
+    /// State of one voxel (`None` outside the grid).
+    pub fn state(&self, v: VoxelIndex) -> Option<VoxelState> {
+        let [nx, ny, nz] = self.grid.dims();
+        (v[0] < nx && v[1] < ny && v[2] < nz).then(|| self.states[self.grid.flat(v)])
     }
 
     /// State of the voxel containing a world point (`None` outside the map).
     pub fn state_at(&self, p: &Point3<f64>) -> Option<VoxelState> {
-        self.grid.locate(p).map(|v| self.state(v))
+        self.grid.locate(p).and_then(|v| self.state(v))
     }
 
     /// All voxel states in storage order (see [`VoxelGrid::flat`]).
@@ -109,9 +110,14 @@ impl VoxelMap {
         &self.states
     }
 
-    /// Highest contact point z seen in column (ix, iy), if any.
+    /// Highest contact point z seen in column (ix, iy), if any (`None`
+    /// also outside the grid).
     pub fn column_max_contact_z_m(&self, ix: usize, iy: usize) -> Option<f64> {
-        let z = self.column_z[ix * self.grid.dims()[1] + iy];
+        let [nx, ny, _] = self.grid.dims();
+        if ix >= nx || iy >= ny {
+            return None;
+        }
+        let z = self.column_z[ix * ny + iy];
         (z > f64::NEG_INFINITY).then_some(z)
     }
 

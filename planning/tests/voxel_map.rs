@@ -156,6 +156,15 @@ fn column_heights_are_the_highest_contact_in_each_column() {
 }
 
 #[test]
+fn queries_outside_the_grid_are_none_not_a_panic() {
+    let m = map();
+    assert_eq!(m.state([30, 0, 0]), None);
+    assert_eq!(m.state([0, 0, 7]), Some(VoxelState::Unknown));
+    assert_eq!(m.column_max_contact_z_m(0, 40), None);
+    assert_eq!(m.state_at(&Point3::new(f64::NAN, 0.0, 0.0)), None);
+}
+
+#[test]
 fn contacts_outside_the_map_are_counted_not_stored() {
     let mut m = map();
     let s = m
