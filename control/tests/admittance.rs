@@ -457,3 +457,63 @@ fn grasp_closing_stops_at_the_threshold_then_regulates_the_setpoint() {
     );
     assert!(closing.set_normal_force_setpoint_n(30.0).is_err());
 }
+
+#[test]
+fn stable_for_any_step_even_a_stiff_axis_at_one_second() {
+    // The explicit Euler step would blow up here (dt * sqrt(K / M) = 1000).
+    let config = AdmittanceConfig {
+        mass_kg: [0.1; 3],
+        stiffness_n_per_m: [1e5; 3],
+        min_damping_n_s_per_m: [1e-3; 3],
+        damping_ratio: [0.0; 6],
+        max_linear_speed_m_per_s: 1e9,
+        max_linear_acceleration_m_per_s2: 1e12,
+        wrench_source: WrenchSource::Skin,
+        filter_cutoff_hz: f64::INFINITY,
+        ..Default::default()
+    };
+    let mut admittance = Admittance::new(config).unwrap();
+    let mut input = AdmittanceInput::at_rest(1.0);
+    input.skin_wrench = Some(Wrench::new(Vector3::new(10.0, 0.0, 0.0), Vector3::zeros()));
+    for _ in 0..1000 {
+        admittance.step(&input).unwrap();
+        let e = admittance.deviation()[0];
+        assert!(e.is_finite() && e.abs() <= 2.0 * 10.0 / 1e5 + 1e-15, "{e}");
+    }
+}
+
+#[test]
+fn the_output_respects_the_speed_and_acceleration_limits() {
+    let config = AdmittanceConfig {
+        wrench_source: WrenchSource::Skin,
+        stiffness_n_per_m: [0.0; 3],
+        ..Default::default()
+    };
+    let mut admittance = Admittance::new(config.clone()).unwrap();
+    let mut input = AdmittanceInput::at_rest(0.01);
+    // 100 N would drive 2.5 m/s through the 40 N s/m damper.
+    input.skin_wrench = Some(Wrench::new(
+        Vector3::new(60.0, 80.0, 0.0),
+        Vector3::new(0.0, 0.0, 5.0),
+    ));
+    let mut previous = Twist::zero();
+    let mut reached = false;
+    for _ in 0..500 {
+        let twist = admittance.step(&input).unwrap();
+        assert!(twist.linear.norm() <= config.max_linear_speed_m_per_s + 1e-12);
+        assert!(twist.angular.norm() <= config.max_angular_speed_rad_per_s + 1e-12);
+        assert!(
+            (twist.linear - previous.linear).norm()
+                <= config.max_linear_acceleration_m_per_s2 * 0.01 + 1e-12
+        );
+        assert!(
+            (twist.angular - previous.angular).norm()
+                <= config.max_angular_acceleration_rad_per_s2 * 0.01 + 1e-12
+        );
+        reached |= (twist.linear.norm() - config.max_linear_speed_m_per_s).abs() < 1e-12;
+        previous = twist;
+    }
+    assert!(reached, "the speed limit never bound");
+    // Along the wrench's direction.
+    assert!((previous.linear.normalize() - Vector3::new(0.6, 0.8, 0.0)).norm() < 1e-9);
+}
