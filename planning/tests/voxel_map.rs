@@ -397,4 +397,16 @@ fn export_lists_observed_voxels_and_svg_draws_every_column() {
     // One rect per column, one per collision region.
     assert_eq!(svg.matches("<rect").count(), nx * ny + 1);
     assert!(svg.contains("stroke-dasharray"));
+    // Contact columns are drawn red (rgb(220, g, g)), fully free ones pale green.
+    let contact_columns = (0..nx)
+        .flat_map(|ix| (0..ny).map(move |iy| (ix, iy)))
+        .filter(|&(ix, iy)| m.column_max_contact_z_m(ix, iy).is_some())
+        .count();
+    assert!(contact_columns > 0);
+    assert_eq!(svg.matches("fill=\"rgb(220,").count(), contact_columns);
+    assert_eq!(
+        svg.matches("rgb(232,246,232)").count(),
+        4 * 2,
+        "the hand's 2 x 4 free columns"
+    );
 }
