@@ -14,12 +14,14 @@ pub mod decorators;
 pub mod executor;
 pub mod leaves;
 pub mod node;
+mod node_error;
 pub mod observer;
 pub mod ports;
 pub mod registry;
 pub mod render;
 pub mod script;
 pub mod status;
+mod tick_ctx;
 #[allow(clippy::module_inception)]
 pub mod tree;
 pub mod value;

@@ -2,8 +2,10 @@
 
 mod fallback;
 mod if_then_else;
+mod ordered;
 mod parallel;
 mod parallel_all;
+mod reactive;
 mod reactive_fallback;
 mod reactive_sequence;
 mod sequence;
@@ -13,8 +15,10 @@ mod while_do_else;
 
 pub use fallback::Fallback;
 pub use if_then_else::IfThenElse;
+pub use ordered::Ordered;
 pub use parallel::Parallel;
 pub use parallel_all::ParallelAll;
+pub use reactive::Reactive;
 pub use reactive_fallback::ReactiveFallback;
 pub use reactive_sequence::ReactiveSequence;
 pub use sequence::Sequence;
