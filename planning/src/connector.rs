@@ -17,6 +17,50 @@ pub(crate) struct Connector {
     pub exit_points: usize,
 }
 
+/// The nearest point, on a single move along x or y, that is outside every
+/// clearance zone the hand is low in, moving only through zones that
+/// already contain `from`. `from` itself when it is in none, or when no
+/// such move exists (then the whole connector is checked).
+fn exit_point(
+    from: &Point3<f64>,
+    hand: &Footprint,
+    regions: &[CollisionRegion],
+    cfg: &ZigzagConfig,
+) -> Point3<f64> {
+    let zones: Vec<(Point2<f64>, Point2<f64>)> = regions
+        .iter()
+        .filter(|r| from.z < clear_height_m(r, hand, cfg))
+        .map(|r| grown_footprint(r, hand, cfg))
+        .collect();
+    let inside = |p: &Point2<f64>, (lo, hi): &(Point2<f64>, Point2<f64>)| {
+        p.x > lo.x && p.x < hi.x && p.y > lo.y && p.y < hi.y
+    };
+    let start = Point2::new(from.x, from.y);
+    let containing: Vec<bool> = zones.iter().map(|z| inside(&start, z)).collect();
+    if !containing.iter().any(|&c| c) {
+        return *from;
+    }
+    let nudge = 1e-6;
+    let mut candidates: Vec<Point2<f64>> = Vec::new();
+    for (lo, hi) in &zones {
+        candidates.push(Point2::new(lo.x - nudge, start.y));
+        candidates.push(Point2::new(hi.x + nudge, start.y));
+        candidates.push(Point2::new(start.x, lo.y - nudge));
+        candidates.push(Point2::new(start.x, hi.y + nudge));
+    }
+    candidates
+        .into_iter()
+        .filter(|c| zones.iter().all(|z| !inside(c, z)))
+        .filter(|c| {
+            zones.iter().zip(&containing).all(|((lo, hi), &contains)| {
+                contains
+                    || segment_in_rect(&start, c, lo, hi).is_none_or(|(t0, t1)| t1 - t0 <= 1e-12)
+            })
+        })
+        .min_by(|a, b| (a - start).norm().total_cmp(&(b - start).norm()))
+        .map_or(*from, |c| Point3::new(c.x, c.y, from.z))
+}
+
 /// The connecting move from `from` to `to`.
 pub(crate) fn connect(
     from: &Point3<f64>,
@@ -27,26 +71,7 @@ pub(crate) fn connect(
 ) -> Connector {
     let mut corners = vec![*from];
     // 1. Step sideways out of every clearance zone the hand is low inside.
-    let mut exit = *from;
-    for r in regions {
-        let (lo, hi) = grown_footprint(r, hand, cfg);
-        let inside = exit.x > lo.x && exit.x < hi.x && exit.y > lo.y && exit.y < hi.y;
-        if inside && exit.z < clear_height_m(r, hand, cfg) {
-            let moves = [
-                (lo.x - exit.x, 0.0),
-                (hi.x - exit.x, 0.0),
-                (0.0, lo.y - exit.y),
-                (0.0, hi.y - exit.y),
-            ];
-            let (dx, dy) = moves
-                .into_iter()
-                .min_by(|a, b| (a.0.abs() + a.1.abs()).total_cmp(&(b.0.abs() + b.1.abs())))
-                .unwrap_or((0.0, 0.0));
-            let nudge = 1e-6;
-            exit.x += dx + dx.signum() * nudge;
-            exit.y += dy + dy.signum() * nudge;
-        }
-    }
+    let exit = exit_point(from, hand, regions, cfg);
     let has_exit = exit != *from;
     if has_exit {
         corners.push(exit);

@@ -118,6 +118,11 @@ impl LiftProfile {
                 continue;
             }
             let (lo, hi) = grown_footprint(region, hand, cfg);
+            if let [only] = poly {
+                if segment_in_rect(only, only, &lo, &hi).is_some() {
+                    stretches.push((0.0, 0.0, h));
+                }
+            }
             for i in 1..poly.len() {
                 if let Some((t0, t1)) = segment_in_rect(&poly[i - 1], &poly[i], &lo, &hi) {
                     let len = s[i] - s[i - 1];
@@ -229,6 +234,19 @@ mod tests {
         // Continuous at the ramp ends.
         assert!((p.z_at(l.s0 - 1e-9) - l.height_m).abs() < 1e-6);
         assert!((p.z_at(l.s1 + l.ramp_m - 1e-9) - 0.085).abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_single_point_inside_a_footprint_is_lifted() {
+        let cfg = ZigzagConfig::default();
+        let p = LiftProfile::new(
+            &[Point2::new(0.45, 0.0)],
+            0.085,
+            &HAND,
+            &[region(0.4, 0.5, 0.1)],
+            &cfg,
+        );
+        assert!((p.z_at(0.0) - 0.185).abs() < 1e-12);
     }
 
     #[test]

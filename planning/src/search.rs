@@ -82,6 +82,8 @@ pub struct ArmSearch {
     /// Columns this arm must never enter (the other arm's stopped hand).
     keep_outs: Vec<CollisionRegion>,
     waypoints: Vec<PathPoint>,
+    /// Leading waypoints that step out of a clearance zone (not checked).
+    exit_waypoints: usize,
     cursor: usize,
     progress_s: f64,
     stopped: bool,
@@ -109,6 +111,7 @@ impl ArmSearch {
             work_s,
             keep_outs: Vec::new(),
             waypoints: Vec::new(),
+            exit_waypoints: 0,
             cursor: 0,
             progress_s: 0.0,
             stopped: false,
@@ -131,6 +134,16 @@ impl ArmSearch {
     /// The current path.
     pub fn waypoints(&self) -> &[PathPoint] {
         &self.waypoints
+    }
+
+    /// How many leading waypoints of the current path are the step
+    /// sideways out of a collision region's clearance zone that started a
+    /// re-planned path (0 if none). That step starts inside the zone (but
+    /// clear of the region) and only moves out of it, so it is the one
+    /// part of a path not collision-checked; everything from its last
+    /// waypoint on is.
+    pub fn exit_step_len(&self) -> usize {
+        self.exit_waypoints
     }
 
     /// The next waypoint to reach, as a hand pose (`None` when finished or
@@ -182,6 +195,7 @@ impl ArmSearch {
         let lanes = self.lane_path(regions)?;
         let Some(first) = lanes.first() else {
             self.waypoints = Vec::new();
+            self.exit_waypoints = 0;
             self.cursor = 0;
             return Ok(());
         };
@@ -193,6 +207,7 @@ impl ArmSearch {
             &self.cfg.zigzag,
         );
         let checked_from = c.exit_points.saturating_sub(1);
+        self.exit_waypoints = c.exit_points;
         let mut all_regions = regions.to_vec();
         all_regions.extend(self.keep_outs.iter().copied());
         check_path(

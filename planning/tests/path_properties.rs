@@ -56,3 +56,66 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// After a push, from wherever the hand is, the re-planned path (from
+    /// the end of its step out of any clearance zone) never enters a region
+    /// below its height; from outside every clearance zone re-planning
+    /// always succeeds.
+    #[test]
+    fn a_replanned_path_stays_clear_of_regions(
+        regions in proptest::collection::vec(region(), 1..4),
+        advance in 0usize..400,
+        hand in (0.3..0.9f64, -0.4..0.0f64, 0.085..0.25f64),
+    ) {
+        use handsight_planning::{ArmSearch, PlanningError};
+        let cfg = PlanningConfig::default();
+        let m = VoxelMap::new(&cfg.map, &cfg.hand).unwrap();
+        let mut s = ArmSearch::new(&m, Arm::Right, &cfg).unwrap();
+        for _ in 0..advance {
+            s.advance();
+        }
+        let hand = Point3::new(hand.0, hand.1, hand.2);
+        let clear = cfg.zigzag.lift_clearance_m;
+        let zone = |p: &Point3<f64>| {
+            regions.iter().any(|r| {
+                p.x > r.min_m.x - HAND[0] - clear && p.x < r.max_m.x + HAND[0] + clear
+                    && p.y > r.min_m.y - HAND[1] - clear && p.y < r.max_m.y + HAND[1] + clear
+                    && p.z - HAND[2] < r.max_m.z + clear
+            })
+        };
+        let in_zone = zone(&hand);
+        match s.replan(&hand, &regions) {
+            Ok(()) => {
+                let path = s.waypoints();
+                prop_assert_eq!(path[0].position_m, hand);
+                // The step out of the clearance zone is the one unchecked
+                // part: it stays at the hand's height and ends outside
+                // every zone.
+                let exit = s.exit_step_len();
+                prop_assert!(exit == 0 || in_zone);
+                let from = exit.saturating_sub(1);
+                prop_assert!(path[..exit].iter().all(|w| w.position_m.z == hand.z));
+                if exit > 0 {
+                    prop_assert!(!zone(&path[from].position_m));
+                }
+                for w in path[from..].windows(2) {
+                    let (a, b) = (w[0].position_m, w[1].position_m);
+                    let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
+                    for k in 0..=n {
+                        let p = a + (b - a) * (k as f64 / n as f64);
+                        for r in &regions {
+                            let over = p.x + HAND[0] > r.min_m.x && p.x - HAND[0] < r.max_m.x
+                                && p.y + HAND[1] > r.min_m.y && p.y - HAND[1] < r.max_m.y;
+                            prop_assert!(!over || p.z - HAND[2] >= r.max_m.z, "enters {:?} at {:?}", r, p);
+                        }
+                    }
+                }
+            }
+            Err(PlanningError::PathCollides { .. }) if in_zone => {}
+            Err(e) => prop_assert!(false, "re-planning failed from outside every zone: {}", e),
+        }
+    }
+}
