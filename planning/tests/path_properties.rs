@@ -119,3 +119,55 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+
+    /// When the right arm stops, the left arm's path through the rest of
+    /// both regions never comes within the margin of the stopped hand and
+    /// never enters a collision region below its height.
+    #[test]
+    fn a_handed_over_path_avoids_the_stopped_hand_and_the_regions(
+        regions in proptest::collection::vec(region(), 0..3),
+        advance in 0usize..600,
+    ) {
+        use handsight_planning::BimanualSearch;
+        use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+        let cfg = PlanningConfig::default();
+        let m = VoxelMap::new(&cfg.map, &cfg.hand).unwrap();
+        let mut both = BimanualSearch::new(&m, &cfg).unwrap();
+        for _ in 0..advance {
+            both.right.advance();
+        }
+        let Some(stopped) = both.right.next_pose() else {
+            return Ok(());
+        };
+        let at = stopped.translation.vector;
+        let stopped = Isometry3::from_parts(Translation3::from(at), UnitQuaternion::identity());
+        let start = both.left.waypoints()[0].position_m;
+        // The map has no objects: take_over plans past the map's (no)
+        // regions, then the regions come in through replan.
+        let mut active = both.left.clone();
+        let mut passive = both.right.clone();
+        active.take_over(&mut passive, &stopped, &start, &m).unwrap();
+        active.replan(&start, &regions).unwrap();
+        let path = active.waypoints();
+        let margin = cfg.map.collision_margin_m;
+        let from = active.exit_step_len().saturating_sub(1);
+        for w in path[from..].windows(2) {
+            let (a, b) = (w[0].position_m, w[1].position_m);
+            let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
+            for k in 0..=n {
+                let p = a + (b - a) * (k as f64 / n as f64);
+                let near_x = (p.x - at.x).abs() < 2.0 * HAND[0] + margin;
+                let near_y = (p.y - at.y).abs() < 2.0 * HAND[1] + margin;
+                prop_assert!(!(near_x && near_y), "{:?} within the margin of the stopped hand at {:?}", p, at);
+                for r in &regions {
+                    let over = p.x + HAND[0] > r.min_m.x && p.x - HAND[0] < r.max_m.x
+                        && p.y + HAND[1] > r.min_m.y && p.y - HAND[1] < r.max_m.y;
+                    prop_assert!(!over || p.z - HAND[2] >= r.max_m.z, "enters {:?} at {:?}", r, p);
+                }
+            }
+        }
+    }
+}
