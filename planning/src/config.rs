@@ -299,14 +299,13 @@ impl MapConfig {
             "[0.001, 1] m",
         )?;
         finite3("map.origin_m", self.origin_m)?;
-        for (i, &e) in self.extent_m.iter().enumerate() {
+        for &e in &self.extent_m {
             check(
                 "map.extent_m",
                 e,
                 e >= self.voxel_size_m && e / self.voxel_size_m <= 4096.0,
                 "[voxel_size_m, 4096 voxels] on each axis",
             )?;
-            let _ = i;
         }
         let cells = self
             .extent_m

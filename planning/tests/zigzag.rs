@@ -148,6 +148,21 @@ fn the_path_lifts_over_a_non_target_and_never_enters_it_below_its_height() {
     assert_eq!(regions.len(), 1);
     let plan = plan_zigzag(&m.arm_region(Arm::Right), &c, &regions).unwrap();
     assert_clear_of(&plan.waypoints, &regions);
+    // And with parry, against the configured hand box.
+    let hand = handsight_planning::HandShape::from_config(&c.hand);
+    assert_eq!(
+        hand.first_path_collision(&plan.hand_rotation, &plan.positions(), &regions),
+        None
+    );
+    // The same lanes without the lift would hit the box.
+    let flat: Vec<_> = plan
+        .positions()
+        .into_iter()
+        .map(|p| Point3::new(p.x, p.y, plan.sweep_z_m))
+        .collect();
+    assert!(hand
+        .first_path_collision(&plan.hand_rotation, &flat, &regions)
+        .is_some());
     assert_smooth(&plan.waypoints, c.zigzag.max_ramp_slope);
     let top = plan
         .waypoints
