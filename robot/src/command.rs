@@ -9,7 +9,8 @@ use crate::{EePose, PerHand, RobotError, Twist};
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum HandCommand {
-    /// Stay where the hand is now (hold the pose it had when this came).
+    /// Stay put: the hand's set-point stops where it is (a compliant backend
+    /// then settles there; the hand does not drift under load).
     #[default]
     Hold,
     /// Move with this twist, world frame, at the hand origin (m/s, rad/s),
