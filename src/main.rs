@@ -5,6 +5,7 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod forces;
+mod replay_command;
 mod tree_command;
 
 /// handsight: robot task-level control with behaviour trees.
@@ -22,6 +23,8 @@ enum Command {
     Tree(tree_command::TreeCommand),
     /// Solve one grasp force allocation (SOCP) given as JSON.
     Forces(forces::ForcesArgs),
+    /// Summarise an MCAP recording: topics, counts, duration, mission outcome.
+    Replay(replay_command::ReplayArgs),
 }
 
 fn main() -> ExitCode {
@@ -29,5 +32,6 @@ fn main() -> ExitCode {
     match cli.command {
         Command::Tree(command) => tree_command::run(command),
         Command::Forces(args) => forces::run(args),
+        Command::Replay(args) => replay_command::run(args),
     }
 }

@@ -1,0 +1,195 @@
+//! Recording cost for a 100 Hz mission's topic mix (the synthetic mission
+//! of `handsight_bridge::mcap::sample`: /tf, six topics per hand every
+//! cycle, beliefs, tree transitions, the voxel map).
+//!
+//! 1. `long_run`: one pass of 1 million messages into a byte-counting
+//!    sink, printing messages/s, MB/s, the real-time factor, and memory
+//!    (live Rust heap from a counting allocator, and the process RSS, which
+//!    also sees zstd's C allocations) every 100k messages: bounded memory
+//!    means flat columns.
+//! 2. criterion `record_one_second`: 100 cycles (one mission second) per
+//!    iteration, as throughput.
+//!
+//! Run: `cargo bench -p handsight-bridge --bench recorder -- --warm-up-time 1 --measurement-time 3`
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::io::{Seek, SeekFrom, Write};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::time::Instant;
+
+use criterion::{criterion_group, Criterion, Throughput};
+use handsight_bridge::mcap::sample::{MissionTopics, SampleMission, CYCLE_NS};
+use handsight_bridge::mcap::{Recorder, RecorderOptions};
+
+struct CountingAllocator;
+
+static LIVE: AtomicUsize = AtomicUsize::new(0);
+static PEAK: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for CountingAllocator {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let p = unsafe { System.alloc(layout) };
+        if !p.is_null() {
+            let live = LIVE.fetch_add(layout.size(), Ordering::Relaxed) + layout.size();
+            PEAK.fetch_max(live, Ordering::Relaxed);
+        }
+        p
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) };
+        LIVE.fetch_sub(layout.size(), Ordering::Relaxed);
+    }
+}
+
+#[global_allocator]
+static ALLOCATOR: CountingAllocator = CountingAllocator;
+
+/// Discards bytes but keeps the file's length and position, so the writer
+/// can seek back to patch chunk headers as on a real file.
+#[derive(Default)]
+struct CountingSink {
+    position: u64,
+    len: u64,
+}
+
+impl Write for CountingSink {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.position += buf.len() as u64;
+        self.len = self.len.max(self.position);
+        Ok(buf.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+impl Seek for CountingSink {
+    fn seek(&mut self, pos: SeekFrom) -> std::io::Result<u64> {
+        self.position = match pos {
+            SeekFrom::Start(p) => p,
+            SeekFrom::End(d) => (self.len as i64 + d) as u64,
+            SeekFrom::Current(d) => (self.position as i64 + d) as u64,
+        };
+        Ok(self.position)
+    }
+}
+
+fn rss_kib(field: &str) -> u64 {
+    std::fs::read_to_string("/proc/self/status")
+        .ok()
+        .and_then(|s| {
+            s.lines()
+                .find(|l| l.starts_with(field))
+                .and_then(|l| l.split_whitespace().nth(1)?.parse().ok())
+        })
+        .unwrap_or(0)
+}
+
+/// Uncompressed CDR bytes the mission writes per second, measured by a
+/// recording without compression.
+fn long_run() {
+    const TARGET: u64 = 1_000_000;
+    let mut recorder = Recorder::new(
+        CountingSink::default(),
+        RecorderOptions::default(),
+        "<sink>",
+    )
+    .unwrap();
+    let topics = MissionTopics::register(&mut recorder).unwrap();
+    let mut mission = SampleMission::new();
+    let mut written = 0u64;
+    let mut cycle = 0u64;
+    let mut next_report = 100_000u64;
+    println!("long_run: messages  live_heap_kib  peak_heap_kib  rss_kib");
+    let start = Instant::now();
+    while written < TARGET {
+        written += u64::from(mission.write_cycle(&mut recorder, &topics, cycle).unwrap());
+        cycle += 1;
+        if written >= next_report {
+            println!(
+                "long_run: {written:>8}  {:>13}  {:>13}  {:>7}",
+                LIVE.load(Ordering::Relaxed) / 1024,
+                PEAK.load(Ordering::Relaxed) / 1024,
+                rss_kib("VmRSS:")
+            );
+            next_report += 100_000;
+        }
+    }
+    let sink = recorder.finish().unwrap();
+    let wall_s = start.elapsed().as_secs_f64();
+    let mission_s = (cycle * CYCLE_NS) as f64 * 1e-9;
+
+    // The same run without compression gives the CDR volume.
+    let raw = RecorderOptions {
+        compression: None,
+        ..RecorderOptions::default()
+    };
+    let mut recorder = Recorder::new(CountingSink::default(), raw, "<sink>").unwrap();
+    let topics = MissionTopics::register(&mut recorder).unwrap();
+    let mut mission = SampleMission::new();
+    for c in 0..cycle {
+        mission.write_cycle(&mut recorder, &topics, c).unwrap();
+    }
+    let raw_len = recorder.finish().unwrap().len;
+
+    println!(
+        "long_run: {written} messages, {cycle} cycles = {mission_s:.0} s of mission in {wall_s:.2} s wall: {:.0} messages/s, {:.1} MB/s of CDR ({:.1} MB/s written, zstd ratio {:.2}), {:.0}x real time; peak heap {} KiB, peak RSS {} KiB",
+        written as f64 / wall_s,
+        raw_len as f64 / wall_s / 1e6,
+        sink.len as f64 / wall_s / 1e6,
+        raw_len as f64 / sink.len as f64,
+        mission_s / wall_s,
+        PEAK.load(Ordering::Relaxed) / 1024,
+        rss_kib("VmHWM:"),
+    );
+}
+
+fn record_one_second(c: &mut Criterion) {
+    // Messages in one mission second, counted once.
+    let mut probe = Recorder::new(
+        CountingSink::default(),
+        RecorderOptions::default(),
+        "<sink>",
+    )
+    .unwrap();
+    let probe_topics = MissionTopics::register(&mut probe).unwrap();
+    let mut probe_mission = SampleMission::new();
+    let per_second: u64 = (0..100)
+        .map(|cycle| {
+            u64::from(
+                probe_mission
+                    .write_cycle(&mut probe, &probe_topics, cycle)
+                    .unwrap(),
+            )
+        })
+        .sum();
+
+    let mut group = c.benchmark_group("recorder");
+    group.throughput(Throughput::Elements(per_second));
+    let mut recorder = Recorder::new(
+        CountingSink::default(),
+        RecorderOptions::default(),
+        "<sink>",
+    )
+    .unwrap();
+    let topics = MissionTopics::register(&mut recorder).unwrap();
+    let mut mission = SampleMission::new();
+    let mut cycle = 0u64;
+    group.bench_function("one_mission_second_zstd", |b| {
+        b.iter(|| {
+            for _ in 0..100 {
+                mission.write_cycle(&mut recorder, &topics, cycle).unwrap();
+                cycle += 1;
+            }
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, record_one_second);
+
+fn main() {
+    long_run();
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

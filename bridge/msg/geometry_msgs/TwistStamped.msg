@@ -1,0 +1,3 @@
+# A twist with reference coordinate frame and timestamp
+std_msgs/Header header
+Twist twist
