@@ -94,6 +94,21 @@ fn a_weight_beyond_the_force_limit_is_infeasible() {
 }
 
 #[test]
+fn running_out_of_iterations_is_numerical_trouble_not_an_error() {
+    let config = AllocationConfig {
+        max_iter: 1,
+        ..Default::default()
+    };
+    let allocation = ForceAllocator::solve_once(&common::two_hand_box(16), &config).unwrap();
+    assert_eq!(
+        allocation.outcome,
+        AllocationOutcome::NumericalTrouble {
+            solver_status: "MaxIterations".into()
+        }
+    );
+}
+
+#[test]
 fn bad_problems_are_errors_naming_the_field() {
     let config = AllocationConfig::default();
     let mut problem = common::antipodal(1.0, 0.5);
