@@ -7,19 +7,53 @@ The readers are the PyPI packages `mcap` with `mcap-ros2-support` (what
 Foxglove uses) and `rosbags` (which refuses any profile but `ros2`, as
 rosbag2 does). This script installs nothing: `.ci/run` pip-installs them.
 Exits non-zero, naming the file, topic and message, on the first error of
-either reader, or when the two disagree on the message count per topic.
+either reader, or when the two disagree on any topic's messages (compared
+field by field, through a digest of each decoded message).
 """
 
+import dataclasses
+import hashlib
 import sys
-from collections import Counter
+from collections import defaultdict
 from pathlib import Path
 
 
-def decode_with_mcap(path: Path) -> Counter:
+def plain(value):
+    """A decoded message as nested lists of numbers and strings, the same
+    for both readers (one gives Python objects and bytes, the other
+    dataclasses and numpy arrays). Floats as repr, so NaN equals NaN."""
+    if value is None or isinstance(value, (bool, str)):
+        return value
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, int):
+        return int(value)
+    if isinstance(value, (bytes, bytearray, memoryview)):
+        return list(bytes(value))
+    if hasattr(value, "tolist"):  # numpy arrays and scalars
+        return plain(value.tolist())
+    if isinstance(value, (list, tuple)):
+        return [plain(v) for v in value]
+    if dataclasses.is_dataclass(value):
+        names = [f.name for f in dataclasses.fields(value) if not f.name.startswith("__")]
+    elif hasattr(value, "__slots__"):
+        names = list(value.__slots__)
+    else:
+        names = sorted(k for k in vars(value) if not k.startswith("_"))
+    # ROS constants are UPPER_CASE and fields lower_case: one reader lists
+    # constants with the fields, the other does not.
+    return {name: plain(getattr(value, name)) for name in names if not name.isupper()}
+
+
+def digest(value) -> str:
+    return hashlib.sha256(repr(plain(value)).encode()).hexdigest()
+
+
+def decode_with_mcap(path: Path) -> dict:
     from mcap.reader import make_reader
     from mcap_ros2.decoder import DecoderFactory
 
-    counts: Counter = Counter()
+    counts: dict = defaultdict(list)
     with path.open("rb") as stream:
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])
         header = reader.get_header()
@@ -38,8 +72,8 @@ def decode_with_mcap(path: Path) -> Counter:
                 raise SystemExit(f"{path}: {channel.topic} has no ros2msg schema")
             if decoded is None:
                 raise SystemExit(f"{path}: {channel.topic} message {message.sequence} decoded to nothing")
-            counts[channel.topic] += 1
-        total = sum(counts.values())
+            counts[channel.topic].append(digest(decoded))
+        total = sum(len(v) for v in counts.values())
         if total != summary.statistics.message_count:
             raise SystemExit(
                 f"{path}: decoded {total} messages, statistics say {summary.statistics.message_count}"
@@ -47,21 +81,21 @@ def decode_with_mcap(path: Path) -> Counter:
     return counts
 
 
-def decode_with_rosbags(path: Path) -> Counter:
+def decode_with_rosbags(path: Path) -> dict:
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
 
-    counts: Counter = Counter()
+    counts: dict = defaultdict(list)
     typestore = get_typestore(Stores.ROS2_HUMBLE)
     with AnyReader([path], default_typestore=typestore) as reader:
         for connection, _timestamp, rawdata in reader.messages():
             try:
-                reader.deserialize(rawdata, connection.msgtype)
+                decoded = reader.deserialize(rawdata, connection.msgtype)
             except Exception as error:  # name the message, then fail
                 raise SystemExit(
                     f"{path}: rosbags could not decode {connection.topic} ({connection.msgtype}): {error}"
                 ) from error
-            counts[connection.topic] += 1
+            counts[connection.topic].append(digest(decoded))
     return counts
 
 
@@ -73,11 +107,20 @@ def main(argv: list[str]) -> int:
         path = Path(name)
         by_mcap = decode_with_mcap(path)
         by_rosbags = decode_with_rosbags(path)
-        if by_mcap != by_rosbags:
-            print(f"{path}: readers disagree: mcap {dict(by_mcap)} rosbags {dict(by_rosbags)}", file=sys.stderr)
-            return 1
+        for topic in sorted(set(by_mcap) | set(by_rosbags)):
+            a, b = by_mcap.get(topic, []), by_rosbags.get(topic, [])
+            if len(a) != len(b):
+                print(f"{path}: {topic}: mcap read {len(a)} messages, rosbags {len(b)}", file=sys.stderr)
+                return 1
+            # Both readers order by log time; messages sharing a log time may
+            # come in either order, so compare the multisets.
+            if sorted(a) != sorted(b):
+                print(f"{path}: {topic}: the readers decoded different values", file=sys.stderr)
+                return 1
+        total = sum(len(v) for v in by_mcap.values())
         print(
-            f"{path}: {sum(by_mcap.values())} messages on {len(by_mcap)} topics decoded by mcap-ros2-support and rosbags"
+            f"{path}: {total} messages on {len(by_mcap)} topics decoded by mcap-ros2-support"
+            " and rosbags, field for field the same"
         )
     return 0
 

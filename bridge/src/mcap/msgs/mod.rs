@@ -3,7 +3,7 @@
 //! and the `.msg` text in `bridge/msg/<pkg>/<Type>.msg`.
 //!
 //! ROS `uint8[]` fields that carry bulk data (`PointCloud2::data`) go
-//! through [`byte_sequence`], which writes the same CDR bytes as a sequence
+//! through a byte-string serde adapter, which writes the same CDR bytes as a sequence
 //! of `u8` but in one copy.
 
 /// Implements `RosMessage` for a type from its package, name and the
