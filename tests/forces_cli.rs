@@ -67,8 +67,8 @@ fn a_bad_file_gets_an_error_naming_the_field() {
     std::fs::write(
         &negative,
         good.replacen(
-            "\"friction_coefficient\": 0.5, \"hand\": 0",
-            "\"friction_coefficient\": -0.5, \"hand\": 0",
+            "\"friction_coefficient\": 0.5, \"hand\": \"left\"",
+            "\"friction_coefficient\": -0.5, \"hand\": \"left\"",
             1,
         ),
     )

@@ -1,5 +1,6 @@
 //! A point contact with friction between a hand and a grasped object.
 
+use handsight_robot::Hand;
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
@@ -20,9 +21,8 @@ pub struct Contact {
     /// skin cell's range); the problem-wide `max_normal_force_n` applies too.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_normal_force_n: Option<f64>,
-    /// Which hand touches here (0 = left, 1 = right on the bimanual robot).
-    #[serde(default)]
-    pub hand: usize,
+    /// Which hand touches here.
+    pub hand: Hand,
 }
 
 impl Contact {
@@ -32,7 +32,7 @@ impl Contact {
         position_m: Vector3<f64>,
         inward_normal: Vector3<f64>,
         friction_coefficient: f64,
-        hand: usize,
+        hand: Hand,
     ) -> Self {
         Self {
             position_m,
@@ -111,7 +111,7 @@ mod tests {
             Vector3::new(-1.0, 0.0, 0.0),
             Vector3::new(0.0, 1e-3, 0.0),
         ] {
-            let frame = Contact::new(Vector3::zeros(), n, 0.5, 0).frame();
+            let frame = Contact::new(Vector3::zeros(), n, 0.5, Hand::Left).frame();
             assert!((frame.transpose() * frame - Matrix3::identity()).norm() < 1e-12);
             assert!((frame.determinant() - 1.0).abs() < 1e-12);
             assert!((frame.column(0) - n.normalize()).norm() < 1e-12);
@@ -120,7 +120,7 @@ mod tests {
 
     #[test]
     fn bad_fields_are_named() {
-        let mut c = Contact::new(Vector3::zeros(), Vector3::zeros(), 0.5, 0);
+        let mut c = Contact::new(Vector3::zeros(), Vector3::zeros(), 0.5, Hand::Left);
         let err = c.validate("contacts[2]").unwrap_err().to_string();
         assert!(err.contains("contacts[2].inward_normal"), "{err}");
         c.inward_normal = Vector3::z();

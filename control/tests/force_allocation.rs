@@ -8,7 +8,7 @@ use handsight_control::{
     AllocationConfig, AllocationOutcome, Contact, ControlError, ForceAllocator, FrictionModel,
     GraspForces, GraspLoadConfig, GraspProblem, Objective, WeightClass,
 };
-use handsight_robot::Wrench;
+use handsight_robot::{Hand, Wrench};
 use nalgebra::{Vector3, Vector6};
 use proptest::prelude::*;
 
@@ -379,7 +379,7 @@ fn random_grasp() -> impl Strategy<Value = GraspProblem> {
         (-0.3..0.3f64, -0.3..0.3f64, -0.3..0.3f64),
         0.03..0.08f64,
         0.3..1.0f64,
-        0..2usize,
+        prop::bool::ANY.prop_map(|right| if right { Hand::Right } else { Hand::Left }),
         prop::option::weighted(0.2, 2.0..25.0f64),
     )
         .prop_filter_map(

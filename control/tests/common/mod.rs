@@ -2,7 +2,7 @@
 #![allow(dead_code)]
 
 use handsight_control::{Contact, FrictionModel, GraspProblem, Objective};
-use handsight_robot::Wrench;
+use handsight_robot::{Hand, Wrench};
 use nalgebra::Vector3;
 
 /// Two fingers squeezing along x at +-r, gravity along -z.
@@ -14,13 +14,13 @@ pub fn antipodal(weight_n: f64, mu: f64) -> GraspProblem {
                 Vector3::new(r, 0.0, 0.0),
                 Vector3::new(-1.0, 0.0, 0.0),
                 mu,
-                1,
+                Hand::Right,
             ),
             Contact::new(
                 Vector3::new(-r, 0.0, 0.0),
                 Vector3::new(1.0, 0.0, 0.0),
                 mu,
-                0,
+                Hand::Left,
             ),
         ],
         object_centre_m: Vector3::zeros(),
@@ -33,7 +33,7 @@ pub fn antipodal(weight_n: f64, mu: f64) -> GraspProblem {
 }
 
 /// `n` contacts spread over two hands on a 6 cm box: half on the +x face
-/// (hand 1), half on the -x face (hand 0), in a deterministic grid, holding
+/// (right hand), half on the -x face (left hand), in a deterministic grid, holding
 /// a 300 g object with a small off-centre torque.
 pub fn two_hand_box(n: usize) -> GraspProblem {
     let half = 0.03;
@@ -47,7 +47,7 @@ pub fn two_hand_box(n: usize) -> GraspProblem {
             Vector3::new(side * half, y, z),
             Vector3::new(-side, 0.0, 0.0),
             0.5,
-            usize::from(side > 0.0),
+            if side > 0.0 { Hand::Right } else { Hand::Left },
         ));
     }
     GraspProblem {
