@@ -56,6 +56,10 @@ fn replay_summarises_a_sample_and_a_truncated_copy() {
         stdout.contains("recording read whole to its end"),
         "{stdout}"
     );
+    assert!(
+        stdout.contains(&format!("statistics record: {written} messages, as read")),
+        "{stdout}"
+    );
 
     let bytes = std::fs::read(&path).unwrap();
     let cut = bytes.len() * 2 / 3;

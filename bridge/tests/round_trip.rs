@@ -480,6 +480,7 @@ fn sample_mission_reads_back_whole_with_its_outcome() {
     let summary = summarize_reader(RecordingReader::from_bytes(&bytes));
     assert_eq!(summary.stop, None);
     assert_eq!(summary.message_count, count);
+    assert_eq!(summary.statistics_message_count, Some(count));
     assert_eq!(summary.profile.as_deref(), Some("ros2"));
     assert_eq!(summary.topics.len(), 17);
     let left_wrench = summary

@@ -114,6 +114,7 @@ pub struct RecordingReader<R: Read> {
     channels: HashMap<u16, ChannelInfo>,
     metadata: Vec<(String, std::collections::BTreeMap<String, String>)>,
     profile: Option<String>,
+    statistics_message_count: Option<u64>,
     bytes_consumed: u64,
     file_len: Option<u64>,
     messages_read: u64,
@@ -167,6 +168,7 @@ impl<R: Read> RecordingReader<R> {
             channels: HashMap::new(),
             metadata: Vec::new(),
             profile: None,
+            statistics_message_count: None,
             bytes_consumed: 0,
             file_len,
             messages_read: 0,
@@ -185,6 +187,12 @@ impl<R: Read> RecordingReader<R> {
     /// The header's profile (`ros2` for handsight recordings), once read.
     pub fn profile(&self) -> Option<&str> {
         self.profile.as_deref()
+    }
+
+    /// The message count of the summary's statistics record, once read
+    /// (it comes after every message, so only a whole file has it).
+    pub fn statistics_message_count(&self) -> Option<u64> {
+        self.statistics_message_count
     }
 
     /// Metadata records read so far, in file order.
@@ -307,6 +315,9 @@ impl<R: Read> Iterator for RecordingReader<R> {
                     self.messages_read += 1;
                     self.last_log_time_ns = Some(header.log_time);
                     return Some(message);
+                }
+                Record::Statistics(statistics) => {
+                    self.statistics_message_count = Some(statistics.message_count);
                 }
                 Record::Metadata(metadata) => {
                     self.metadata.push((metadata.name, metadata.metadata));

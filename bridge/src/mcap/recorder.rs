@@ -69,7 +69,8 @@ static NEXT_RECORDER_ID: AtomicU64 = AtomicU64::new(1);
 /// channels with `offered_qos_profiles`, chunked and compressed, with a
 /// summary and statistics when [`finish`](Self::finish)ed. It streams:
 /// memory holds one chunk (plus one small index entry per finished chunk),
-/// however long the run.
+/// however long the run. Dropping it without `finish` (a panic unwinding)
+/// still writes the summary, ignoring errors; call `finish` to see them.
 pub struct Recorder<W: Write + Seek = BufWriter<File>> {
     writer: Writer<W>,
     label: String,

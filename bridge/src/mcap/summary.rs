@@ -58,6 +58,9 @@ pub struct RecordingSummary {
     pub mission_outcome: Option<MissionOutcomeSummary>,
     /// Outcome messages that could not be decoded, with why.
     pub undecodable_outcome: Option<String>,
+    /// The message count the file's statistics record claims, when it has
+    /// one; differing from `message_count` means messages were lost.
+    pub statistics_message_count: Option<u64>,
     /// Where reading stopped early, for a damaged file.
     pub stop: Option<ReadStop>,
 }
@@ -133,6 +136,7 @@ pub fn summarize_reader<R: Read>(mut reader: RecordingReader<R>) -> RecordingSum
         metadata: reader.metadata().to_vec(),
         mission_outcome,
         undecodable_outcome,
+        statistics_message_count: reader.statistics_message_count(),
         stop: reader.stop().cloned(),
     }
 }
@@ -194,6 +198,17 @@ impl fmt::Display for RecordingSummary {
             )?,
             (None, Some(why)) => writeln!(f, "mission outcome: unreadable: {why}")?,
             (None, None) => writeln!(f, "mission outcome: none recorded")?,
+        }
+        match self.statistics_message_count {
+            Some(n) if n == self.message_count => {
+                writeln!(f, "statistics record: {n} messages, as read")?
+            }
+            Some(n) => writeln!(
+                f,
+                "statistics record: {n} messages, but {} were read: messages are missing or unreadable",
+                self.message_count
+            )?,
+            None => {}
         }
         match &self.stop {
             Some(stop) => writeln!(f, "damaged recording: {stop}"),

@@ -45,3 +45,29 @@ pub struct Duration {
 
 ros_message!(Time, "builtin_interfaces", "Time", []);
 ros_message!(Duration, "builtin_interfaces", "Duration", []);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nanoseconds_split_into_seconds_and_back() {
+        let t = Time::from_nanos(3_000_000_007);
+        assert_eq!((t.sec, t.nanosec), (3, 7));
+        assert_eq!(t.as_nanos(), 3_000_000_007);
+        assert_eq!(Time::from_nanos(999_999_999).sec, 0);
+    }
+
+    #[test]
+    fn out_of_range_times_saturate() {
+        assert_eq!(Time::from_nanos(u64::MAX).sec, i32::MAX);
+        assert_eq!(
+            Time {
+                sec: -1,
+                nanosec: 5
+            }
+            .as_nanos(),
+            0
+        );
+    }
+}
