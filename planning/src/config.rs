@@ -112,8 +112,20 @@ pub struct ZigzagConfig {
     /// Spacing of the waypoints handed to the controller.
     pub waypoint_spacing_m: f64,
     /// Coverage at which a region counts as fully covered (paper: explore
-    /// until every voxel is explored).
+    /// until every voxel is explored). Coverage is of the voxels the hand
+    /// can reach (see [`crate::Coverage`]).
     pub coverage_done_fraction: f64,
+    /// Highest the hand's bottom may rise above the table to pass over a
+    /// collision region (not in the paper: about the height at which the
+    /// TOMM arms still reach the whole table with the hand upright). A
+    /// region whose top plus `lift_clearance_m` is higher is an
+    /// `ObstacleTooTall` error for any path that must cross it.
+    pub max_lift_m: f64,
+    /// Rounds of gap passes after the lanes: each round predicts which
+    /// reachable voxels the path so far leaves unknown (those under the
+    /// lifted hand beside an obstacle, ramps included) and adds low passes
+    /// over them at sweep height. 0 turns gap passes off.
+    pub gap_pass_rounds: u32,
     /// Yaw of the left hand while searching (0: palm facing forward, +x).
     pub left_hand_yaw_rad: f64,
     /// Yaw of the right hand while searching.
@@ -131,6 +143,8 @@ impl Default for ZigzagConfig {
             min_ramp_length_m: 0.04,
             waypoint_spacing_m: 0.01,
             coverage_done_fraction: 1.0,
+            max_lift_m: 0.30,
+            gap_pass_rounds: 3,
             left_hand_yaw_rad: 0.0,
             right_hand_yaw_rad: 0.0,
         }
@@ -392,6 +406,18 @@ impl ZigzagConfig {
             self.coverage_done_fraction,
             self.coverage_done_fraction > 0.0 && self.coverage_done_fraction <= 1.0,
             "(0, 1]",
+        )?;
+        check(
+            "zigzag.max_lift_m",
+            self.max_lift_m,
+            self.max_lift_m > self.sweep_clearance_m && self.max_lift_m <= 2.0,
+            "(sweep_clearance_m, 2] m",
+        )?;
+        check(
+            "zigzag.gap_pass_rounds",
+            f64::from(self.gap_pass_rounds),
+            self.gap_pass_rounds <= 8,
+            "[0, 8]",
         )?;
         check(
             "zigzag.left_hand_yaw_rad",

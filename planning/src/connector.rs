@@ -5,8 +5,45 @@
 
 use nalgebra::{Point2, Point3};
 
-use crate::lift_profile::{clear_height_m, grown_footprint, segment_in_rect, Footprint};
-use crate::{CollisionRegion, PathPoint, ZigzagConfig};
+use crate::lift_profile::{
+    check_lift_limit, clear_height_m, grown_footprint, segment_in_rect, Footprint,
+};
+use crate::{CollisionRegion, PathPoint, PlanningError, ZigzagConfig};
+
+/// The box the hand centre must stay in (its footprint then stays inside
+/// the arm's region and the map), in the table plane.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct CentreBounds {
+    pub lo: Point2<f64>,
+    pub hi: Point2<f64>,
+}
+
+impl CentreBounds {
+    /// The hand-centre box of a table-plane rectangle for a footprint;
+    /// collapsed to the middle on an axis narrower than the hand.
+    pub fn new(min_xy: [f64; 2], max_xy: [f64; 2], hand: &Footprint) -> Self {
+        let half = [hand.half_x_m, hand.half_y_m];
+        let mut lo = Point2::origin();
+        let mut hi = Point2::origin();
+        for k in 0..2 {
+            if max_xy[k] - min_xy[k] <= 2.0 * half[k] {
+                let m = (min_xy[k] + max_xy[k]) / 2.0;
+                lo[k] = m;
+                hi[k] = m;
+            } else {
+                lo[k] = min_xy[k] + half[k];
+                hi[k] = max_xy[k] - half[k];
+            }
+        }
+        Self { lo, hi }
+    }
+
+    /// Whether a hand centre is inside (with a rounding tolerance).
+    pub fn contains(&self, p: &Point2<f64>) -> bool {
+        let e = 1e-9;
+        p.x >= self.lo.x - e && p.x <= self.hi.x + e && p.y >= self.lo.y - e && p.y <= self.hi.y + e
+    }
+}
 
 /// A connecting move and how many of its first waypoints make up the exit
 /// step (0 if none). The exit step starts inside a clearance zone and only
@@ -18,7 +55,8 @@ pub(crate) struct Connector {
 }
 
 /// The nearest point, on a single move along x or y, that is outside every
-/// clearance zone the hand is low in, moving only through zones that
+/// clearance zone the hand is low in and inside `bounds` (so the step never
+/// leaves the arm's region or the map), moving only through zones that
 /// already contain `from`. `from` itself when it is in none, or when no
 /// such move exists (then the whole connector is checked).
 fn exit_point(
@@ -26,6 +64,7 @@ fn exit_point(
     hand: &Footprint,
     regions: &[CollisionRegion],
     cfg: &ZigzagConfig,
+    bounds: &CentreBounds,
 ) -> Point3<f64> {
     let zones: Vec<(Point2<f64>, Point2<f64>)> = regions
         .iter()
@@ -50,7 +89,7 @@ fn exit_point(
     }
     candidates
         .into_iter()
-        .filter(|c| zones.iter().all(|z| !inside(c, z)))
+        .filter(|c| bounds.contains(c) && zones.iter().all(|z| !inside(c, z)))
         .filter(|c| {
             zones.iter().zip(&containing).all(|((lo, hi), &contains)| {
                 contains
@@ -61,17 +100,20 @@ fn exit_point(
         .map_or(*from, |c| Point3::new(c.x, c.y, from.z))
 }
 
-/// The connecting move from `from` to `to`.
+/// The connecting move from `from` to `to`; `base_z_m` is the sweep
+/// height (for the lift limit).
 pub(crate) fn connect(
     from: &Point3<f64>,
     to: &Point3<f64>,
     hand: &Footprint,
     regions: &[CollisionRegion],
     cfg: &ZigzagConfig,
-) -> Connector {
+    bounds: &CentreBounds,
+    base_z_m: f64,
+) -> Result<Connector, PlanningError> {
     let mut corners = vec![*from];
     // 1. Step sideways out of every clearance zone the hand is low inside.
-    let exit = exit_point(from, hand, regions, cfg);
+    let exit = exit_point(from, hand, regions, cfg, bounds);
     let has_exit = exit != *from;
     if has_exit {
         corners.push(exit);
@@ -79,10 +121,12 @@ pub(crate) fn connect(
     // 2. A crossing height that clears every region the crossing passes.
     let (a, b) = (Point2::new(exit.x, exit.y), Point2::new(to.x, to.y));
     let mut z = exit.z.max(to.z);
-    for r in regions {
+    for (i, r) in regions.iter().enumerate() {
         let (lo, hi) = grown_footprint(r, hand, cfg);
-        if segment_in_rect(&a, &b, &lo, &hi).is_some() {
-            z = z.max(clear_height_m(r, hand, cfg));
+        let h = clear_height_m(r, hand, cfg);
+        if segment_in_rect(&a, &b, &lo, &hi).is_some() && h > z {
+            check_lift_limit(i, r, base_z_m, hand, cfg)?;
+            z = h;
         }
     }
     for p in [
@@ -114,8 +158,8 @@ pub(crate) fn connect(
             exit_points = waypoints.len();
         }
     }
-    Connector {
+    Ok(Connector {
         waypoints,
         exit_points,
-    }
+    })
 }

@@ -102,4 +102,23 @@ pub enum PlanningError {
         /// Index of the second waypoint.
         next: usize,
     },
+    /// A path must cross a collision region that is too tall to pass over
+    /// within `zigzag.max_lift_m`.
+    #[error(
+        "collision region {region} (top {top_m:.3} m) is too tall to pass over: the hand's \
+         bottom would have to rise to {needed_m:.3} m, above zigzag.max_lift_m = {limit_m:.3} m \
+         over the table at {table_m:.3} m"
+    )]
+    ObstacleTooTall {
+        /// Index of the region.
+        region: usize,
+        /// The region's top, world z.
+        top_m: f64,
+        /// Height the hand's bottom would need, world z.
+        needed_m: f64,
+        /// The configured limit above the table.
+        limit_m: f64,
+        /// The table height, world z.
+        table_m: f64,
+    },
 }

@@ -4,14 +4,15 @@
 //! hand's footprint would overlap a region's footprint (grown by the
 //! clearance) must be flown at or above the region's top plus the hand's
 //! half height plus the clearance. Each such stretch gets a cosine ramp up
-//! before it and down after it: the height and its slope are continuous
-//! (zero slope at both ends of a ramp), and the steepest slope is bounded
-//! by `max_ramp_slope`. Stretches whose ramps would overlap are merged and
-//! flown at the higher height.
+//! before it and down after it (zero slope at both ends of a ramp), and the
+//! steepest slope is bounded by `max_ramp_slope`. Where lifts' ramps
+//! overlap, the height is the highest of them: still continuous and no
+//! steeper than the bound, and each region is passed at its own height, not
+//! at a taller neighbour's (which would leave more unknown under the hand).
 
 use nalgebra::Point2;
 
-use crate::{CollisionRegion, ZigzagConfig};
+use crate::{CollisionRegion, PlanningError, ZigzagConfig};
 
 /// One lifted stretch of the path: level `height_m` on `[s0, s1]`, ramps of
 /// length `ramp_m` on either side.
@@ -101,33 +102,71 @@ pub(crate) fn grown_footprint(
     )
 }
 
+/// `ObstacleTooTall` when passing over `region` (index `index`) needs the
+/// hand's bottom above `max_lift_m` over the table; the table is derived
+/// from the sweep height `base_z_m`.
+pub(crate) fn check_lift_limit(
+    index: usize,
+    region: &CollisionRegion,
+    base_z_m: f64,
+    hand: &Footprint,
+    cfg: &ZigzagConfig,
+) -> Result<(), PlanningError> {
+    let table_m = base_z_m - hand.half_z_m - cfg.sweep_clearance_m;
+    let needed_m = region.max_m.z + cfg.lift_clearance_m;
+    if needed_m - table_m > cfg.max_lift_m + 1e-12 {
+        return Err(PlanningError::ObstacleTooTall {
+            region: index,
+            top_m: region.max_m.z,
+            needed_m,
+            limit_m: cfg.max_lift_m,
+            table_m,
+        });
+    }
+    Ok(())
+}
+
 impl LiftProfile {
-    /// The profile for a polyline at `base_z_m` past `regions`.
+    /// The profile for a polyline at `base_z_m` (the sweep height, hand
+    /// bottom `sweep_clearance_m` above the table) past `regions`. A region
+    /// the polyline crosses that needs the hand's bottom higher than
+    /// `max_lift_m` above the table is an `ObstacleTooTall` error.
     pub fn new(
         poly: &[Point2<f64>],
         base_z_m: f64,
         hand: &Footprint,
         regions: &[CollisionRegion],
         cfg: &ZigzagConfig,
-    ) -> Self {
+    ) -> Result<Self, PlanningError> {
         let s = arc_lengths(poly);
         let mut stretches: Vec<(f64, f64, f64)> = Vec::new();
-        for region in regions {
+        for (index, region) in regions.iter().enumerate() {
             let h = clear_height_m(region, hand, cfg);
             if h <= base_z_m {
                 continue;
             }
             let (lo, hi) = grown_footprint(region, hand, cfg);
+            let before = stretches.len();
             if let [only] = poly {
                 if segment_in_rect(only, only, &lo, &hi).is_some() {
                     stretches.push((0.0, 0.0, h));
                 }
             }
             for i in 1..poly.len() {
-                if let Some((t0, t1)) = segment_in_rect(&poly[i - 1], &poly[i], &lo, &hi) {
+                let (a, b) = (poly[i - 1], poly[i]);
+                // Running along the zone's edge (or touching a corner) keeps
+                // the hand `lift_clearance_m` off the region: no lift.
+                let crossing = segment_in_rect(&a, &b, &lo, &hi).filter(|&(t0, t1)| {
+                    let m = a + (b - a) * ((t0 + t1) / 2.0);
+                    m.x > lo.x && m.x < hi.x && m.y > lo.y && m.y < hi.y
+                });
+                if let Some((t0, t1)) = crossing {
                     let len = s[i] - s[i - 1];
                     stretches.push((s[i - 1] + t0 * len, s[i - 1] + t1 * len, h));
                 }
+            }
+            if stretches.len() > before {
+                check_lift_limit(index, region, base_z_m, hand, cfg)?;
             }
         }
         stretches.sort_by(|a, b| a.0.total_cmp(&b.0));
@@ -139,56 +178,50 @@ impl LiftProfile {
         };
         let mut lifts: Vec<Lift> = Vec::new();
         for (s0, s1, h) in stretches {
-            let next = Lift {
+            // Overlapping stretches of one height become one; lifts of
+            // different heights stay apart and the profile is their upper
+            // envelope.
+            if let Some(last) = lifts.last_mut() {
+                if last.height_m == h && s0 <= last.s1 + 1e-12 {
+                    last.s1 = last.s1.max(s1);
+                    continue;
+                }
+            }
+            lifts.push(Lift {
                 s0,
                 s1,
                 height_m: h,
                 ramp_m: ramp(h),
-            };
-            lifts.push(next);
-            // Merge backwards while ramps overlap (a merge can lengthen a ramp).
-            while lifts.len() >= 2 {
-                let b = lifts[lifts.len() - 1];
-                let a = lifts[lifts.len() - 2];
-                if b.s0 - b.ramp_m < a.s1 + a.ramp_m {
-                    let h = a.height_m.max(b.height_m);
-                    let merged = Lift {
-                        s0: a.s0.min(b.s0),
-                        s1: a.s1.max(b.s1),
-                        height_m: h,
-                        ramp_m: ramp(h),
-                    };
-                    lifts.pop();
-                    *lifts.last_mut().expect("two lifts") = merged;
-                } else {
-                    break;
-                }
-            }
+            });
         }
-        Self { base_z_m, lifts }
+        Ok(Self { base_z_m, lifts })
     }
 
-    /// Height at arc length `s`.
+    /// Height at arc length `s`: the highest of the lifts' own profiles
+    /// (each flat on its stretch with cosine ramps either side), or the
+    /// base. Continuous, and nowhere steeper than the steepest ramp; where
+    /// two lifts' ramps overlap the slope may turn at the crossing.
     pub fn z_at(&self, s: f64) -> f64 {
+        self.lifts
+            .iter()
+            .map(|l| self.lift_z(l, s))
+            .fold(self.base_z_m, f64::max)
+    }
+
+    fn lift_z(&self, l: &Lift, s: f64) -> f64 {
         use std::f64::consts::PI;
-        for l in &self.lifts {
-            let rise = l.height_m - self.base_z_m;
-            if s < l.s0 - l.ramp_m {
-                break;
-            }
-            if s <= l.s0 {
-                let u = (s - (l.s0 - l.ramp_m)) / l.ramp_m;
-                return self.base_z_m + rise * (1.0 - (PI * u).cos()) / 2.0;
-            }
-            if s <= l.s1 {
-                return l.height_m;
-            }
-            if s <= l.s1 + l.ramp_m {
-                let u = (s - l.s1) / l.ramp_m;
-                return self.base_z_m + rise * (1.0 + (PI * u).cos()) / 2.0;
-            }
+        let rise = l.height_m - self.base_z_m;
+        if s < l.s0 - l.ramp_m || s > l.s1 + l.ramp_m {
+            self.base_z_m
+        } else if s < l.s0 {
+            let u = (s - (l.s0 - l.ramp_m)) / l.ramp_m;
+            self.base_z_m + rise * (1.0 - (PI * u).cos()) / 2.0
+        } else if s <= l.s1 {
+            l.height_m
+        } else {
+            let u = (s - l.s1) / l.ramp_m;
+            self.base_z_m + rise * (1.0 + (PI * u).cos()) / 2.0
         }
-        self.base_z_m
     }
 
     /// Arc lengths where the profile changes piece.
@@ -222,9 +255,9 @@ mod tests {
     fn profile_is_flat_without_regions_and_lifts_over_one() {
         let cfg = ZigzagConfig::default();
         let poly = [Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)];
-        let flat = LiftProfile::new(&poly, 0.085, &HAND, &[], &cfg);
+        let flat = LiftProfile::new(&poly, 0.085, &HAND, &[], &cfg).unwrap();
         assert_eq!(flat.z_at(0.5), 0.085);
-        let p = LiftProfile::new(&poly, 0.085, &HAND, &[region(0.4, 0.5, 0.1)], &cfg);
+        let p = LiftProfile::new(&poly, 0.085, &HAND, &[region(0.4, 0.5, 0.1)], &cfg).unwrap();
         assert_eq!(p.lifts.len(), 1);
         let l = p.lifts[0];
         assert!((l.s0 - (0.4 - 0.025)).abs() < 1e-12);
@@ -245,12 +278,13 @@ mod tests {
             &HAND,
             &[region(0.4, 0.5, 0.1)],
             &cfg,
-        );
+        )
+        .unwrap();
         assert!((p.z_at(0.0) - 0.185).abs() < 1e-12);
     }
 
     #[test]
-    fn close_regions_merge_at_the_higher_height() {
+    fn close_regions_keep_their_own_heights_under_one_envelope() {
         let cfg = ZigzagConfig::default();
         let poly = [Point2::new(0.0, 0.0), Point2::new(1.0, 0.0)];
         let p = LiftProfile::new(
@@ -259,8 +293,19 @@ mod tests {
             &HAND,
             &[region(0.3, 0.35, 0.05), region(0.4, 0.45, 0.1)],
             &cfg,
-        );
-        assert_eq!(p.lifts.len(), 1);
-        assert!((p.lifts[0].height_m - 0.185).abs() < 1e-12);
+        )
+        .unwrap();
+        assert_eq!(p.lifts.len(), 2);
+        // Over the taller region at its height; the lower one is under the
+        // taller one's ramp, so it is passed higher than its own need.
+        assert!((p.z_at(0.42) - 0.185).abs() < 1e-12);
+        assert!(p.z_at(0.32) >= 0.135 - 1e-12);
+        // Continuous and no steeper than the bound.
+        let mut prev = p.z_at(0.0);
+        for k in 1..=1000 {
+            let z = p.z_at(k as f64 / 1000.0);
+            assert!((z - prev).abs() <= cfg.max_ramp_slope * 0.001 + 1e-12);
+            prev = z;
+        }
     }
 }

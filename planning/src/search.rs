@@ -7,14 +7,15 @@
 use nalgebra::{Isometry3, Point2, Point3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::connector::connect;
+use crate::connector::{connect, CentreBounds};
 use crate::keep_out::route_around;
-use crate::lift_profile::{arc_lengths, Footprint, LiftProfile};
-use crate::zigzag::{
-    arm_yaw, check_path, footprint, lane_layout, lane_polyline, sample_path, sweep_z,
-};
+use crate::lift_profile::{arc_lengths, Footprint};
+use crate::reachability::Reach;
+use crate::search_path::{mark_swept, plan_search_path, PathContext};
+use crate::zigzag::{arm_yaw, check_path, footprint, lane_layout, lane_polyline, sweep_z};
 use crate::{
-    Arm, CollisionRegion, Coverage, HandShape, PathPoint, PlanningConfig, PlanningError, VoxelMap,
+    Arm, CollisionRegion, Coverage, HandShape, PathPoint, PlanningConfig, PlanningError, VoxelGrid,
+    VoxelMap,
 };
 
 /// Where one arm's search stands.
@@ -32,8 +33,10 @@ pub enum SearchStatus {
         /// Coverage reached.
         coverage: Coverage,
     },
-    /// The path is finished but coverage stayed below
-    /// `coverage_done_fraction` (voxels the hand cannot reach).
+    /// The path, gap passes included, is finished but coverage stayed below
+    /// `coverage_done_fraction` (the map differs from what the path
+    /// predicted, e.g. after a push; [`ArmSearch::replan_with_map`] plans
+    /// passes over what is still unknown).
     Exhausted {
         /// Coverage reached.
         coverage: Coverage,
@@ -79,8 +82,19 @@ pub struct ArmSearch {
     /// The lanes still to sweep, flat, with their arc lengths.
     work: Vec<Point2<f64>>,
     work_s: Vec<f64>,
+    /// The lanes' y (candidate lines for gap passes).
+    lane_ys: Vec<f64>,
     /// Columns this arm must never enter (the other arm's stopped hand).
     keep_outs: Vec<CollisionRegion>,
+    /// Each keep-out grown for the hand centre, as the lanes go round it.
+    keep_out_rects: Vec<(Point2<f64>, Point2<f64>)>,
+    /// Where the hand centre may be: the responsible regions' box.
+    bounds: CentreBounds,
+    grid: VoxelGrid,
+    /// Voxels known explored: the map's when the search began or was last
+    /// given a map, plus everything this hand has swept since.
+    known: Vec<bool>,
+    last_reached: Option<Point3<f64>>,
     waypoints: Vec<PathPoint>,
     /// Leading waypoints that step out of a clearance zone (not checked).
     exit_waypoints: usize,
@@ -98,18 +112,26 @@ impl ArmSearch {
         let region = map.arm_region(arm);
         let hand = HandShape::from_config(&cfg.hand);
         let yaw = arm_yaw(arm, cfg);
-        let work = lane_polyline(&lane_layout(&region, cfg));
+        let layout = lane_layout(&region, cfg);
+        let work = lane_polyline(&layout);
         let work_s = arc_lengths(&work);
+        let fp = footprint(&hand, yaw);
         let mut s = Self {
             arm,
             cfg: cfg.clone(),
             hand,
             rotation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw),
-            footprint: footprint(&hand, yaw),
+            footprint: fp,
             sweep_z_m: sweep_z(&region, &hand, cfg),
             work,
             work_s,
+            lane_ys: layout.lanes_y_m,
             keep_outs: Vec::new(),
+            keep_out_rects: Vec::new(),
+            bounds: CentreBounds::new(region.min_xy_m, region.max_xy_m, &fp),
+            grid: map.grid().clone(),
+            known: map.explored_mask(),
+            last_reached: None,
             waypoints: Vec::new(),
             exit_waypoints: 0,
             cursor: 0,
@@ -157,12 +179,28 @@ impl ArmSearch {
             .map(|w| Isometry3::from_parts(w.position_m.coords.into(), self.rotation))
     }
 
-    /// Marks the next waypoint as reached.
+    /// Marks the next waypoint as reached (and the hand's sweep from the
+    /// last one as explored, for planning gap passes).
     pub fn advance(&mut self) {
-        if let Some(w) = self.waypoints.get(self.cursor) {
+        if let Some(w) = self.waypoints.get(self.cursor).copied() {
             if let Some(s) = w.lane_s_m {
                 self.progress_s = self.progress_s.max(s);
             }
+            if let Some(prev) = self.last_reached {
+                let from = PathPoint {
+                    position_m: prev,
+                    lane_s_m: None,
+                };
+                mark_swept(
+                    &self.grid,
+                    &self.hand,
+                    &self.rotation,
+                    self.cfg.hand.sweep_rotation_step_m,
+                    &[from, w],
+                    &mut self.known,
+                );
+            }
+            self.last_reached = Some(w.position_m);
             self.cursor += 1;
         }
     }
@@ -192,6 +230,7 @@ impl ArmSearch {
             });
         }
         CollisionRegion::validate_all(regions)?;
+        self.last_reached = None;
         let lanes = self.lane_path(regions)?;
         let Some(first) = lanes.first() else {
             self.waypoints = Vec::new();
@@ -205,7 +244,9 @@ impl ArmSearch {
             &self.footprint,
             regions,
             &self.cfg.zigzag,
-        );
+            &self.bounds,
+            self.sweep_z_m,
+        )?;
         let checked_from = c.exit_points.saturating_sub(1);
         self.exit_waypoints = c.exit_points;
         let mut all_regions = regions.to_vec();
@@ -251,7 +292,47 @@ impl ArmSearch {
         out
     }
 
-    /// The remaining lanes from the current progress, sampled and lifted.
+    /// Re-plans like [`ArmSearch::replan`] against the map's collision
+    /// regions, first taking in what the map knows (so that gap passes go
+    /// only where it is still unknown, e.g. after a push cleared an
+    /// object's old place, or when the path ended `Exhausted`).
+    pub fn replan_with_map(
+        &mut self,
+        hand_m: &Point3<f64>,
+        map: &VoxelMap,
+    ) -> Result<(), PlanningError> {
+        let mask = map.explored_mask();
+        if mask.len() != self.known.len() {
+            return Err(PlanningError::InvalidInput {
+                what: "replan_with_map map".into(),
+                value: format!("{} voxels", mask.len()),
+                range: "the map the search was built from",
+            });
+        }
+        self.known = mask;
+        self.replan(hand_m, &map.collision_regions())
+    }
+
+    /// The responsible arms' voxel columns.
+    fn iy_ranges(&self) -> Vec<(usize, usize)> {
+        let ny = self.grid.dims()[1];
+        let split = self.split_iy();
+        self.responsible
+            .iter()
+            .map(|a| match a {
+                Arm::Right => (0, split),
+                Arm::Left => (split, ny),
+            })
+            .collect()
+    }
+
+    fn split_iy(&self) -> usize {
+        let ny = self.grid.dims()[1] as f64;
+        (self.cfg.map.split_fraction * ny).round() as usize
+    }
+
+    /// The remaining lanes from the current progress, sampled and lifted,
+    /// then the gap passes.
     fn lane_path(&self, regions: &[CollisionRegion]) -> Result<Vec<PathPoint>, PlanningError> {
         let poly = self.remaining_work();
         if poly.is_empty() {
@@ -261,29 +342,20 @@ impl ArmSearch {
             .iter()
             .map(|s| s + self.progress_s)
             .collect();
-        let profile = LiftProfile::new(
-            &poly,
-            self.sweep_z_m,
-            &self.footprint,
-            regions,
-            &self.cfg.zigzag,
-        );
-        let path = sample_path(
-            &poly,
-            Some(&lane_s),
-            &profile,
-            self.cfg.zigzag.waypoint_spacing_m,
-        );
-        let mut all_regions = regions.to_vec();
-        all_regions.extend(self.keep_outs.iter().copied());
-        check_path(
-            &self.hand,
-            &self.rotation,
-            &path,
-            &all_regions,
-            "zig-zag path",
-        )?;
-        Ok(path)
+        let iy_ranges = self.iy_ranges();
+        let ctx = PathContext {
+            grid: &self.grid,
+            hand: &self.hand,
+            rotation: &self.rotation,
+            footprint: self.footprint,
+            sweep_z_m: self.sweep_z_m,
+            cfg: &self.cfg,
+            bounds: self.bounds,
+            iy_ranges: &iy_ranges,
+            keep_outs: &self.keep_outs,
+            keep_out_rects: &self.keep_out_rects,
+        };
+        plan_search_path(&ctx, &poly, &lane_s, &self.lane_ys, regions, &self.known)
     }
 
     /// Takes over `other`'s remaining lanes after `other` stopped with its
@@ -323,6 +395,14 @@ impl ArmSearch {
         };
         let mut work = self.remaining_work();
         work.extend(other.remaining_work());
+        for (k, o) in self.known.iter_mut().zip(&other.known) {
+            *k |= *o;
+        }
+        self.lane_ys.extend(other.lane_ys.iter().copied());
+        self.bounds = CentreBounds {
+            lo: self.bounds.lo.inf(&other.bounds.lo),
+            hi: self.bounds.hi.sup(&other.bounds.hi),
+        };
         let g = &self.footprint;
         let c = 2.0 * self.cfg.zigzag.lift_clearance_m;
         let lo = Point2::new(
@@ -333,26 +413,38 @@ impl ArmSearch {
             keep_out.max_m.x + g.half_x_m + c,
             keep_out.max_m.y + g.half_y_m + c,
         );
-        self.work = route_around(&work, &lo, &hi);
+        self.work = route_around(&work, &lo, &hi, &self.bounds);
         self.work_s = arc_lengths(&self.work);
         self.progress_s = 0.0;
         self.keep_outs.push(keep_out);
+        self.keep_out_rects.push((lo, hi));
         self.responsible.push(other.arm);
         self.replan(hand_m, &map.collision_regions())
     }
 
-    /// Coverage of every region this arm is responsible for.
+    /// Coverage of every region this arm is responsible for, with the
+    /// unreachable-voxel rule for this hand (the map's collision regions and
+    /// this arm's keep-outs; see [`Coverage`]).
     pub fn coverage(&self, map: &VoxelMap) -> Coverage {
-        let mut c = Coverage {
-            explored: 0,
-            total: 0,
-        };
-        for arm in &self.responsible {
-            let a = map.coverage(*arm);
-            c.explored += a.explored;
-            c.total += a.total;
-        }
-        c
+        let reach = Reach::new(
+            self.bounds,
+            self.footprint,
+            &map.collision_regions(),
+            &self.keep_outs,
+            self.sweep_z_m,
+            &self.cfg.zigzag,
+        );
+        self.responsible
+            .iter()
+            .map(|arm| map.coverage_with(*arm, Some(&reach)))
+            .fold(
+                Coverage {
+                    explored: 0,
+                    unreachable: 0,
+                    total: 0,
+                },
+                Coverage::plus,
+            )
     }
 
     /// Where this arm's search stands.
@@ -414,11 +506,14 @@ impl BimanualSearch {
 
     /// `NotFound` with both regions' coverage once neither arm sweeps any
     /// more (the caller stops the search itself when the target is found).
+    /// The coverage is [`VoxelMap::search_coverage`]: unreachable voxels
+    /// are counted apart; a keep-out at a stopped hand is not an obstacle
+    /// of the map, so what lies under it stays unexplored.
     pub fn status(&self, map: &VoxelMap) -> BimanualStatus {
         if self.left.status(map).is_finished() && self.right.status(map).is_finished() {
             BimanualStatus::NotFound {
-                left: map.coverage(Arm::Left),
-                right: map.coverage(Arm::Right),
+                left: map.search_coverage(Arm::Left, &self.left.cfg),
+                right: map.search_coverage(Arm::Right, &self.right.cfg),
             }
         } else {
             BimanualStatus::Searching

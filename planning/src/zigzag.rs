@@ -7,13 +7,16 @@
 //! at least the configured overlap, using the fewest lanes, spread evenly so
 //! that the first and last lanes touch the region's edges. The hand's
 //! footprint never leaves the region. Over collision regions the path
-//! follows a [`LiftProfile`](crate::lift_profile) and the result is checked
-//! with parry against the hand box.
+//! follows a [`LiftProfile`](crate::lift_profile); after the lanes come gap
+//! passes over what the lifts leave unknown (`gap_passes.rs`); the result
+//! is checked with parry against the hand box.
 
 use nalgebra::{Point2, Point3, UnitQuaternion, Vector3};
 
+use crate::connector::CentreBounds;
 use crate::lift_profile::{arc_lengths, Footprint, LiftProfile};
-use crate::{Arm, ArmRegion, CollisionRegion, HandShape, PlanningConfig, PlanningError};
+use crate::search_path::{plan_search_path, PathContext};
+use crate::{Arm, ArmRegion, CollisionRegion, HandShape, PlanningConfig, PlanningError, VoxelGrid};
 
 /// One waypoint of a search path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -51,7 +54,8 @@ pub struct ZigzagPlan {
     /// Hand-centre height while sweeping (hand bottom just above the table).
     pub sweep_z_m: f64,
     /// Waypoints, at most `waypoint_spacing_m` apart, plus every corner and
-    /// every lift break point.
+    /// every lift break point: the lanes (`lane_s_m` set), then the gap
+    /// passes and the moves between them (`lane_s_m` `None`).
     pub waypoints: Vec<PathPoint>,
 }
 
@@ -208,7 +212,9 @@ pub(crate) fn check_path(
     }
 }
 
-/// The zig-zag search path over `region`, lifted over `regions`.
+/// The zig-zag search path over `region` of a map built from `cfg.map`,
+/// lifted over `regions`, with gap passes over what the lifts would leave
+/// unknown in an otherwise unexplored map.
 pub fn plan_zigzag(
     region: &ArmRegion,
     cfg: &PlanningConfig,
@@ -216,6 +222,7 @@ pub fn plan_zigzag(
 ) -> Result<ZigzagPlan, PlanningError> {
     cfg.validate()?;
     CollisionRegion::validate_all(regions)?;
+    let grid = VoxelGrid::new(&cfg.map)?;
     let hand = HandShape::from_config(&cfg.hand);
     let yaw = arm_yaw(region.arm, cfg);
     let fp = footprint(&hand, yaw);
@@ -223,15 +230,21 @@ pub fn plan_zigzag(
     let poly = lane_polyline(&layout);
     let lane_s = arc_lengths(&poly);
     let sweep_z_m = sweep_z(region, &hand, cfg);
-    let profile = LiftProfile::new(&poly, sweep_z_m, &fp, regions, &cfg.zigzag);
-    let waypoints = sample_path(
-        &poly,
-        Some(&lane_s),
-        &profile,
-        cfg.zigzag.waypoint_spacing_m,
-    );
     let hand_rotation = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
-    check_path(&hand, &hand_rotation, &waypoints, regions, "zig-zag path")?;
+    let ctx = PathContext {
+        grid: &grid,
+        hand: &hand,
+        rotation: &hand_rotation,
+        footprint: fp,
+        sweep_z_m,
+        cfg,
+        bounds: CentreBounds::new(region.min_xy_m, region.max_xy_m, &fp),
+        iy_ranges: &[(region.iy_begin, region.iy_end)],
+        keep_outs: &[],
+        keep_out_rects: &[],
+    };
+    let known = vec![false; grid.len()];
+    let waypoints = plan_search_path(&ctx, &poly, &lane_s, &layout.lanes_y_m, regions, &known)?;
     Ok(ZigzagPlan {
         arm: region.arm,
         hand_rotation,

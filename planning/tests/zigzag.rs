@@ -302,24 +302,70 @@ fn a_full_search_without_the_target_reports_done_then_not_found() {
 }
 
 #[test]
-fn a_search_past_an_obstacle_still_ends_with_a_clear_verdict() {
+fn a_search_past_an_obstacle_covers_what_the_lift_left_and_ends_done() {
     let c = cfg();
     let mut m = map();
     label_box(&mut m, [0.55, 0.25], [0.04, 0.03], 0.09, false);
+    let regions = m.collision_regions();
     let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
-    assert_clear_of(s.waypoints(), &m.collision_regions());
+    assert_clear_of(s.waypoints(), &regions);
+    assert_smooth(s.waypoints(), c.zigzag.max_ramp_slope);
+    // Gap passes follow the lanes.
+    assert!(s.waypoints().iter().any(|w| w.lane_s_m.is_none()));
     run(&mut s, &mut m, None);
-    // The voxels under the lifted hand beside the box (ramps included) stay
-    // unknown, so the search ends exhausted and says how far it got.
+    // The voxels under the lifted hand beside the box (ramps included) are
+    // swept by the gap passes; only the collision margin round the box,
+    // below its top, is unreachable.
+    let coverage = m.search_coverage(Arm::Left, &c);
+    eprintln!(
+        "one box: {coverage:?} fraction {} of all {}",
+        coverage.fraction(),
+        coverage.fraction_of_all()
+    );
+    assert!(coverage.unreachable > 0);
+    assert!(coverage.fraction() >= 0.99, "{coverage:?}");
     match s.status(&m) {
-        SearchStatus::Exhausted { coverage } => {
-            assert_eq!(coverage, m.coverage(Arm::Left));
-            assert!(
-                coverage.fraction() > 0.5 && coverage.fraction() < 1.0,
-                "{coverage:?}"
-            );
+        SearchStatus::Done { coverage: reported } => assert_eq!(reported, coverage),
+        other => panic!("expected a done search, got {other:?}"),
+    }
+}
+
+/// Boxes `(centre, half extents, height)` spread over the left region.
+const SCATTER: [([f64; 2], [f64; 2], f64); 6] = [
+    ([0.42, 0.10], [0.04, 0.03], 0.09),
+    ([0.60, 0.30], [0.03, 0.03], 0.12),
+    ([0.78, 0.12], [0.05, 0.04], 0.06),
+    ([0.45, 0.31], [0.03, 0.04], 0.10),
+    ([0.62, 0.08], [0.03, 0.02], 0.05),
+    ([0.80, 0.32], [0.04, 0.03], 0.08),
+];
+
+#[test]
+fn a_search_among_several_non_targets_covers_at_least_99_percent() {
+    let c = cfg();
+    for n in 2..=6 {
+        let mut m = map();
+        for (centre, half, h) in &SCATTER[..n] {
+            label_box(&mut m, *centre, *half, *h, false);
         }
-        other => panic!("expected an exhausted search, got {other:?}"),
+        let regions = m.collision_regions();
+        assert_eq!(regions.len(), n);
+        let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
+        assert_clear_of(s.waypoints(), &regions);
+        assert_smooth(s.waypoints(), c.zigzag.max_ramp_slope);
+        run(&mut s, &mut m, None);
+        let coverage = m.search_coverage(Arm::Left, &c);
+        eprintln!(
+            "{n} boxes: {coverage:?} fraction {} of all {}",
+            coverage.fraction(),
+            coverage.fraction_of_all()
+        );
+        assert!(coverage.fraction() >= 0.99, "{n} boxes: {coverage:?}");
+        assert!(
+            matches!(s.status(&m), SearchStatus::Done { .. }),
+            "{n} boxes: {:?}",
+            s.status(&m)
+        );
     }
 }
 
@@ -334,4 +380,44 @@ fn a_malformed_collision_region_is_an_error() {
     };
     let e = plan_zigzag(&m.arm_region(Arm::Left), &c, &[bad]).unwrap_err();
     assert!(e.to_string().contains("collision region 0"), "{e}");
+}
+
+#[test]
+fn debug_dump() {
+    let c = cfg();
+    let mut m = map();
+    for (centre, half, h) in &SCATTER[..3] {
+        label_box(&mut m, *centre, *half, *h, false);
+    }
+    let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
+    let wps: Vec<_> = s
+        .waypoints()
+        .iter()
+        .filter(|w| w.lane_s_m.is_none())
+        .map(|w| w.position_m)
+        .collect();
+    let mut last = None;
+    for p in &wps {
+        if last.map_or(true, |l: Point3<f64>| (l - p).norm() > 0.03) {
+            eprintln!("tour {:.3} {:.3} {:.3}", p.x, p.y, p.z);
+            last = Some(*p);
+        }
+    }
+    run(&mut s, &mut m, None);
+    for iy in 20..40 {
+        let mut line = String::new();
+        for ix in 0..30 {
+            let n = (0..8)
+                .filter(|&iz| {
+                    m.state([ix, iy, iz]) == Some(handsight_planning::VoxelState::Unknown)
+                })
+                .count();
+            line.push(if n == 0 {
+                '.'
+            } else {
+                char::from_digit(n as u32, 10).unwrap()
+            });
+        }
+        eprintln!("{iy:2} {line}");
+    }
 }

@@ -1,0 +1,155 @@
+//! Gap passes: low passes at sweep height over the reachable voxels that
+//! the path so far leaves unknown (paper 003, III-B b: exploration goes on
+//! "until all voxels are explored").
+//!
+//! Lifting over a collision region leaves unknown the voxels under the
+//! raised hand beside the region and under its ramps. Those columns are
+//! targets; each pass runs along x at one y, inside one stretch of that line
+//! where the hand at sweep height is clear of every clearance zone, and
+//! covers the targets its footprint holds. Lines are chosen greedily (most
+//! targets first) among the lanes, the zones' edges (hand right beside an
+//! obstacle) and the targets' own rows; passes are visited nearest first.
+
+use nalgebra::Point2;
+
+use crate::reachability::{Reach, COVER_TOLERANCE_M};
+
+/// One low pass, from `from` to `to` along x.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Pass {
+    pub from: Point2<f64>,
+    pub to: Point2<f64>,
+}
+
+/// Stretches of the line at `y` (hand-centre x intervals, closed) where the
+/// hand at sweep height is clear of every zone.
+fn free_intervals(reach: &Reach, y: f64) -> Vec<(f64, f64)> {
+    let mut out = vec![(reach.bounds.lo.x, reach.bounds.hi.x)];
+    for z in reach.zones.iter().filter(|z| z.lo.y < y && y < z.hi.y) {
+        let mut next = Vec::with_capacity(out.len() + 1);
+        for &(a, b) in &out {
+            if z.hi.x <= a || z.lo.x >= b {
+                next.push((a, b));
+                continue;
+            }
+            if a <= z.lo.x {
+                next.push((a, z.lo.x));
+            }
+            if z.hi.x <= b {
+                next.push((z.hi.x, b));
+            }
+        }
+        out = next;
+    }
+    out
+}
+
+/// Where on the line's free stretches the hand can stand to hold column
+/// `t`: `(stretch index, hand-centre x)`.
+fn cover_from(
+    reach: &Reach,
+    stretches: &[(f64, f64)],
+    y: f64,
+    t: &Point2<f64>,
+) -> Option<(usize, f64)> {
+    let hx = reach.hand.half_x_m - COVER_TOLERANCE_M;
+    let hy = reach.hand.half_y_m - COVER_TOLERANCE_M;
+    if (t.y - y).abs() > hy {
+        return None;
+    }
+    stretches.iter().enumerate().find_map(|(i, &(a, b))| {
+        let x = t.x.clamp(a, b);
+        ((x - t.x).abs() <= hx).then_some((i, x))
+    })
+}
+
+/// Passes that cover as many of the `targets` (column centres) as the
+/// hand can reach from sweep height, ordered nearest first from `start`.
+pub(crate) fn plan_passes(
+    reach: &Reach,
+    targets: &[Point2<f64>],
+    lane_ys: &[f64],
+    start: &Point2<f64>,
+) -> Vec<Pass> {
+    let (ylo, yhi) = (reach.bounds.lo.y, reach.bounds.hi.y);
+    let mut ys: Vec<f64> = lane_ys
+        .iter()
+        .copied()
+        .chain(reach.zones.iter().flat_map(|z| [z.lo.y, z.hi.y]))
+        .chain([ylo, yhi])
+        .chain(targets.iter().map(|t| t.y))
+        .map(|y| y.clamp(ylo, yhi))
+        .collect();
+    ys.sort_by(f64::total_cmp);
+    ys.dedup_by(|a, b| (*a - *b).abs() < 1e-9);
+    let lines: Vec<(f64, Vec<(f64, f64)>)> = ys
+        .into_iter()
+        .map(|y| (y, free_intervals(reach, y)))
+        .collect();
+    let mut left: Vec<Point2<f64>> = targets.to_vec();
+    let mut passes = Vec::new();
+    loop {
+        let best = lines
+            .iter()
+            .enumerate()
+            .map(|(i, (y, st))| {
+                let n = left
+                    .iter()
+                    .filter(|t| cover_from(reach, st, *y, t).is_some())
+                    .count();
+                (n, i)
+            })
+            .max_by(|a, b| a.0.cmp(&b.0).then(b.1.cmp(&a.1)));
+        let Some((n, i)) = best else { break };
+        if n == 0 {
+            break;
+        }
+        let (y, stretches) = &lines[i];
+        let mut spans: Vec<Option<(f64, f64)>> = vec![None; stretches.len()];
+        left.retain(|t| match cover_from(reach, stretches, *y, t) {
+            Some((k, x)) => {
+                let s = spans[k].get_or_insert((x, x));
+                s.0 = s.0.min(x);
+                s.1 = s.1.max(x);
+                false
+            }
+            None => true,
+        });
+        passes.extend(spans.into_iter().flatten().map(|(a, b)| Pass {
+            from: Point2::new(a, *y),
+            to: Point2::new(b, *y),
+        }));
+    }
+    order_nearest_first(passes, start)
+}
+
+/// Nearest-neighbour tour over the passes, each run from its nearer end.
+fn order_nearest_first(mut passes: Vec<Pass>, start: &Point2<f64>) -> Vec<Pass> {
+    let mut out = Vec::with_capacity(passes.len());
+    let mut here = *start;
+    while !passes.is_empty() {
+        let (i, flip, _) = passes
+            .iter()
+            .enumerate()
+            .flat_map(|(i, p)| {
+                [
+                    (i, false, (p.from - here).norm()),
+                    (i, true, (p.to - here).norm()),
+                ]
+            })
+            .min_by(|a, b| a.2.total_cmp(&b.2))
+            .expect("passes is not empty");
+        let p = passes.remove(i);
+        let p = if flip {
+            Pass {
+                from: p.to,
+                to: p.from,
+            }
+        } else {
+            p
+        };
+        here = p.to;
+        out.push(p);
+    }
+    out
+}

@@ -1,0 +1,158 @@
+//! Which voxels the hand can reach at all, and from how low.
+//!
+//! The rule (documented in the README and on [`crate::Coverage`]): a voxel
+//! is *reachable* for an arm if some hand pose the planner may use contains
+//! its centre. Such a pose has its centre inside the arm's hand-centre box
+//! (footprint inside the region and the map), at the lowest height that is
+//! clear there: the sweep height, or the clear height over every collision
+//! region whose clearance zone (footprint grown by the hand and
+//! `lift_clearance_m`) strictly contains the centre, and no higher than
+//! `max_lift_m` allows; raising the hand further only moves its box up. So
+//! a voxel is reachable when its centre is at or above the lowest such box
+//! bottom among the centres whose footprint holds the voxel's column.
+//! Unreachable are, for example, the collision margin around an obstacle
+//! below its top, a gap narrower than the hand between an obstacle and the
+//! region border, and the column under a keep-out.
+
+use nalgebra::{Point2, Point3};
+
+use crate::connector::CentreBounds;
+use crate::lift_profile::{clear_height_m, grown_footprint, Footprint};
+use crate::{CollisionRegion, ZigzagConfig};
+
+/// Tolerance by which "the hand's footprint holds the column centre" is
+/// tightened, so that rounding never decides coverage.
+pub(crate) const COVER_TOLERANCE_M: f64 = 1e-7;
+
+/// A clearance zone: the hand centre strictly inside it must be at least
+/// `clear_z_m` high.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Zone {
+    pub lo: Point2<f64>,
+    pub hi: Point2<f64>,
+    pub clear_z_m: f64,
+}
+
+impl Zone {
+    pub fn strictly_contains(&self, p: &Point2<f64>) -> bool {
+        p.x > self.lo.x && p.x < self.hi.x && p.y > self.lo.y && p.y < self.hi.y
+    }
+}
+
+/// Reachability for one hand over a set of regions.
+#[derive(Debug, Clone)]
+pub(crate) struct Reach {
+    pub bounds: CentreBounds,
+    pub hand: Footprint,
+    /// Zones that block the hand at sweep height.
+    pub zones: Vec<Zone>,
+    pub sweep_z_m: f64,
+    pub max_z_m: f64,
+}
+
+impl Reach {
+    /// `regions` are passed over when low enough; `walls` (keep-outs) are
+    /// never entered and are grown by one more clearance, as the lanes are
+    /// routed round them.
+    pub fn new(
+        bounds: CentreBounds,
+        hand: Footprint,
+        regions: &[CollisionRegion],
+        walls: &[CollisionRegion],
+        sweep_z_m: f64,
+        cfg: &ZigzagConfig,
+    ) -> Self {
+        let table = sweep_z_m - hand.half_z_m - cfg.sweep_clearance_m;
+        let max_z_m = table + cfg.max_lift_m + hand.half_z_m;
+        let mut zones = Vec::new();
+        for r in regions {
+            let clear_z_m = clear_height_m(r, &hand, cfg);
+            if clear_z_m > sweep_z_m {
+                let (lo, hi) = grown_footprint(r, &hand, cfg);
+                zones.push(Zone { lo, hi, clear_z_m });
+            }
+        }
+        for w in walls {
+            let c = cfg.lift_clearance_m;
+            let grown = CollisionRegion {
+                min_m: w.min_m - nalgebra::Vector3::new(c, c, 0.0),
+                max_m: w.max_m + nalgebra::Vector3::new(c, c, 0.0),
+                object: None,
+            };
+            let (lo, hi) = grown_footprint(&grown, &hand, cfg);
+            zones.push(Zone {
+                lo,
+                hi,
+                clear_z_m: f64::INFINITY,
+            });
+        }
+        Self {
+            bounds,
+            hand,
+            zones,
+            sweep_z_m,
+            max_z_m,
+        }
+    }
+
+    fn height_at(&self, p: &Point2<f64>) -> f64 {
+        self.zones
+            .iter()
+            .filter(|z| z.strictly_contains(p))
+            .fold(self.sweep_z_m, |h, z| h.max(z.clear_z_m))
+    }
+
+    /// The lowest hand-centre height from which the hand's footprint holds
+    /// the column centred at `c`, or `None` if no allowed centre does.
+    pub fn column_min_z(&self, c: &Point2<f64>) -> Option<f64> {
+        let hx = self.hand.half_x_m - COVER_TOLERANCE_M;
+        let hy = self.hand.half_y_m - COVER_TOLERANCE_M;
+        let ax = (c.x - hx).max(self.bounds.lo.x);
+        let bx = (c.x + hx).min(self.bounds.hi.x);
+        let ay = (c.y - hy).max(self.bounds.lo.y);
+        let by = (c.y + hy).min(self.bounds.hi.y);
+        if ax > bx || ay > by {
+            return None;
+        }
+        // The height is constant on the cells of the zones' arrangement and
+        // a zone's boundary belongs to the outside, so the minimum is taken
+        // at one of these coordinates.
+        let near: Vec<&Zone> = self
+            .zones
+            .iter()
+            .filter(|z| z.hi.x > ax && z.lo.x < bx && z.hi.y > ay && z.lo.y < by)
+            .collect();
+        if near.is_empty() {
+            return Some(self.sweep_z_m);
+        }
+        let mut xs = vec![ax, bx];
+        let mut ys = vec![ay, by];
+        for z in &near {
+            xs.extend([z.lo.x, z.hi.x].into_iter().filter(|&x| x > ax && x < bx));
+            ys.extend([z.lo.y, z.hi.y].into_iter().filter(|&y| y > ay && y < by));
+        }
+        let mut best: Option<f64> = None;
+        for &x in &xs {
+            for &y in &ys {
+                let h = self.height_at(&Point2::new(x, y));
+                if h <= self.max_z_m && best.is_none_or(|b| h < b) {
+                    best = Some(h);
+                }
+            }
+        }
+        best
+    }
+
+    /// Whether the voxel centred at `v` is reachable, given its column's
+    /// [`Reach::column_min_z`].
+    pub fn voxel_reachable(&self, v: &Point3<f64>, column_min_z: Option<f64>) -> bool {
+        column_min_z.is_some_and(|h| v.z >= h - self.hand.half_z_m + COVER_TOLERANCE_M)
+    }
+
+    /// Whether the hand at sweep height, somewhere clear, can hold the
+    /// voxel centred at `v` (the gap passes' targets).
+    pub fn voxel_low_reachable(&self, v: &Point3<f64>, column_min_z: Option<f64>) -> bool {
+        column_min_z == Some(self.sweep_z_m)
+            && (v.z - self.sweep_z_m).abs() <= self.hand.half_z_m - COVER_TOLERANCE_M
+    }
+}

@@ -1,0 +1,169 @@
+//! One arm's whole search path: the lanes, lifted over collision regions,
+//! then rounds of gap passes over what the lifts leave unknown, all lifted
+//! by one height profile and checked with parry.
+//!
+//! Which voxels a path leaves unknown is predicted by sweeping the hand box
+//! along the sampled waypoints through the same conservative sweep the map
+//! integrates ([`crate::sweep_box`]), on top of what is already known.
+
+use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion};
+
+use crate::connector::CentreBounds;
+use crate::gap_passes::plan_passes;
+use crate::keep_out::route_around;
+use crate::lift_profile::{Footprint, LiftProfile};
+use crate::low_route::low_route;
+use crate::reachability::Reach;
+use crate::zigzag::{check_path, sample_path};
+use crate::{
+    sweep_box, CollisionRegion, HandShape, PathPoint, PlanningConfig, PlanningError, VoxelGrid,
+};
+
+/// Everything about the arm a search path depends on besides the regions.
+pub(crate) struct PathContext<'a> {
+    pub grid: &'a VoxelGrid,
+    pub hand: &'a HandShape,
+    pub rotation: &'a UnitQuaternion<f64>,
+    pub footprint: Footprint,
+    pub sweep_z_m: f64,
+    pub cfg: &'a PlanningConfig,
+    /// Where the hand centre may be.
+    pub bounds: CentreBounds,
+    /// Voxel columns `iy in begin..end` (all ix) the arm must cover.
+    pub iy_ranges: &'a [(usize, usize)],
+    /// Columns the hand may neither enter nor pass over.
+    pub keep_outs: &'a [CollisionRegion],
+    /// Each keep-out grown for the hand centre (what lanes are routed round).
+    pub keep_out_rects: &'a [(Point2<f64>, Point2<f64>)],
+}
+
+/// Marks in `known` every voxel the hand sweeps along `path`.
+pub(crate) fn mark_swept(
+    grid: &VoxelGrid,
+    hand: &HandShape,
+    rotation: &UnitQuaternion<f64>,
+    step_m: f64,
+    path: &[PathPoint],
+    known: &mut [bool],
+) {
+    let pose =
+        |p: &PathPoint| Isometry3::from_parts(Translation3::from(p.position_m.coords), *rotation);
+    for w in path.windows(2) {
+        sweep_box(
+            grid,
+            &hand.half_extents_m,
+            &pose(&w[0]),
+            &pose(&w[1]),
+            step_m,
+            |v| known[grid.flat(v)] = true,
+        );
+    }
+}
+
+/// Column centres with a voxel that is unknown in `known` and that the
+/// hand can hold from sweep height.
+fn target_columns(ctx: &PathContext, reach: &Reach, known: &[bool]) -> Vec<Point2<f64>> {
+    let [nx, _, nz] = ctx.grid.dims();
+    let mut out = Vec::new();
+    for ix in 0..nx {
+        for &(b, e) in ctx.iy_ranges {
+            for iy in b..e {
+                let start = ctx.grid.column_start(ix, iy);
+                if (0..nz).all(|iz| known[start + iz]) {
+                    continue;
+                }
+                let c = ctx.grid.centre_m([ix, iy, 0]);
+                let xy = Point2::new(c.x, c.y);
+                let h = reach.column_min_z(&xy);
+                let wanted = (0..nz).any(|iz| {
+                    !known[start + iz]
+                        && reach.voxel_low_reachable(&ctx.grid.centre_m([ix, iy, iz]), h)
+                });
+                if wanted {
+                    out.push(xy);
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The path over `lanes` (lane arc lengths `lane_s`, lanes at `lane_ys`)
+/// past `regions`, followed by gap passes over what it would leave unknown
+/// beyond `known` (indexed like the grid).
+pub(crate) fn plan_search_path(
+    ctx: &PathContext,
+    lanes: &[Point2<f64>],
+    lane_s: &[f64],
+    lane_ys: &[f64],
+    regions: &[CollisionRegion],
+    known: &[bool],
+) -> Result<Vec<PathPoint>, PlanningError> {
+    if lanes.is_empty() {
+        return Ok(Vec::new());
+    }
+    let z = &ctx.cfg.zigzag;
+    let lanes_end = *lane_s.last().unwrap_or(&0.0);
+    let mut poly = lanes.to_vec();
+    let sample = |poly: &[Point2<f64>]| -> Result<Vec<PathPoint>, PlanningError> {
+        let mut s = lane_s.to_vec();
+        s.resize(poly.len(), lanes_end);
+        let profile = LiftProfile::new(poly, ctx.sweep_z_m, &ctx.footprint, regions, z)?;
+        let mut path = sample_path(poly, Some(&s), &profile, z.waypoint_spacing_m);
+        for p in &mut path {
+            if p.lane_s_m.is_some_and(|l| l > lanes_end + 1e-9) {
+                p.lane_s_m = None;
+            }
+        }
+        Ok(path)
+    };
+    let mut path = sample(&poly)?;
+    if z.gap_pass_rounds > 0 {
+        let reach = Reach::new(
+            ctx.bounds,
+            ctx.footprint,
+            regions,
+            ctx.keep_outs,
+            ctx.sweep_z_m,
+            z,
+        );
+        let step = ctx.cfg.hand.sweep_rotation_step_m;
+        for _ in 0..z.gap_pass_rounds {
+            let mut predicted = known.to_vec();
+            mark_swept(
+                ctx.grid,
+                ctx.hand,
+                ctx.rotation,
+                step,
+                &path,
+                &mut predicted,
+            );
+            let targets = target_columns(ctx, &reach, &predicted);
+            if targets.is_empty() {
+                break;
+            }
+            let here = *poly.last().expect("lanes are not empty");
+            let passes = plan_passes(&reach, &targets, lane_ys, &here);
+            if passes.is_empty() {
+                break;
+            }
+            let mut tour = vec![here];
+            for p in &passes {
+                let at = *tour.last().expect("tour starts at the lanes' end");
+                tour.extend(low_route(&reach, &at, &p.from));
+                tour.push(p.from);
+                tour.push(p.to);
+            }
+            for (lo, hi) in ctx.keep_out_rects {
+                tour = route_around(&tour, lo, hi, &ctx.bounds);
+            }
+            tour.dedup_by(|a, b| (*a - *b).norm() < 1e-12);
+            poly.extend(tour.into_iter().skip(1));
+            path = sample(&poly)?;
+        }
+    }
+    let mut all = regions.to_vec();
+    all.extend(ctx.keep_outs.iter().copied());
+    check_path(ctx.hand, ctx.rotation, &path, &all, "search path")?;
+    Ok(path)
+}
