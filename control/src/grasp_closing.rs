@@ -209,13 +209,20 @@ impl GraspClosing {
             input.reference_twist = stop;
             input.reference_wrench = force;
         }
-        input.velocity_cap = Some(VelocityCap::force_guard(
+        // Never into the object faster than the approach speed (a lost
+        // contact under force regulation would otherwise come back at
+        // F_set / D), nor past the force limit.
+        let mut cap = VelocityCap::force_guard(
             self.direction,
             contact_force_n,
             self.config.force_limit_n,
             self.config.max_contact_stiffness_n_per_m,
             measurement.dt_s,
-        ));
+        );
+        cap.max_speed_m_per_s = cap
+            .max_speed_m_per_s
+            .min(self.config.approach_speed_m_per_s);
+        input.velocity_cap = Some(cap);
         let twist = self.admittance.step(&input)?;
         Ok(ClosingStep {
             twist,

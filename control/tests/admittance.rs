@@ -456,6 +456,13 @@ fn grasp_closing_stops_at_the_threshold_then_regulates_the_setpoint() {
         "settled at {settled_n} N"
     );
     assert!(closing.set_normal_force_setpoint_n(30.0).is_err());
+
+    // The object is taken away: the hand follows at no more than the
+    // approach speed, not at F_set / D.
+    for _ in 0..200 {
+        let step = closing.step(&measurement(Wrench::zero())).unwrap();
+        assert!(step.twist.linear.x <= config.approach_speed_m_per_s + 1e-12);
+    }
 }
 
 #[test]
