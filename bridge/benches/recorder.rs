@@ -7,7 +7,8 @@
 //!    (live Rust heap from a counting allocator, and the process RSS, which
 //!    also sees zstd's C allocations) every 100k messages: bounded memory
 //!    means flat columns.
-//! 2. criterion `record_one_second`: 100 cycles (one mission second) per
+//! 2. `read_back`: 100 s of mission read back whole, and decoded.
+//! 3. criterion `record_one_second`: 100 cycles (one mission second) per
 //!    iteration, as throughput.
 //!
 //! Run: `cargo bench -p handsight-bridge --bench recorder -- --warm-up-time 1 --measurement-time 3`
@@ -19,7 +20,9 @@ use std::time::Instant;
 
 use criterion::{criterion_group, Criterion, Throughput};
 use handsight_bridge::mcap::sample::{MissionTopics, SampleMission, CYCLE_NS};
-use handsight_bridge::mcap::{Recorder, RecorderOptions};
+use handsight_bridge::mcap::{
+    RecordedMessage, Recorder, RecorderOptions, RecordingReader, RosMessage,
+};
 
 struct CountingAllocator;
 
@@ -133,7 +136,7 @@ fn long_run() {
     let raw_len = recorder.finish().unwrap().len;
 
     println!(
-        "long_run: {written} messages, {cycle} cycles = {mission_s:.0} s of mission in {wall_s:.2} s wall: {:.0} messages/s, {:.1} MB/s of CDR ({:.1} MB/s written, zstd ratio {:.2}), {:.0}x real time; peak heap {} KiB, peak RSS {} KiB",
+        "long_run: {written} messages, {cycle} cycles = {mission_s:.0} s of mission in {wall_s:.2} s wall: {:.0} messages/s, {:.1} MB/s uncompressed (CDR and MCAP records; {:.1} MB/s written, zstd ratio {:.2}), {:.0}x real time; peak heap {} KiB, peak RSS {} KiB",
         written as f64 / wall_s,
         raw_len as f64 / wall_s / 1e6,
         sink.len as f64 / wall_s / 1e6,
@@ -142,6 +145,70 @@ fn long_run() {
         PEAK.load(Ordering::Relaxed) / 1024,
         rss_kib("VmHWM:"),
     );
+}
+
+/// Reading back: 100 s of mission recorded in memory (zstd), then read
+/// whole by `RecordingReader` (decompression, CRC checks, one owned message
+/// each) and every message decoded to its type.
+fn read_back() {
+    let mut recorder = Recorder::new(
+        std::io::Cursor::new(Vec::new()),
+        RecorderOptions::default(),
+        "<memory>",
+    )
+    .unwrap();
+    let topics = MissionTopics::register(&mut recorder).unwrap();
+    let mut mission = SampleMission::new();
+    for cycle in 0..10_000 {
+        mission.write_cycle(&mut recorder, &topics, cycle).unwrap();
+    }
+    let bytes = recorder.finish().unwrap().into_inner();
+    let start = Instant::now();
+    let mut count = 0u64;
+    let mut payload = 0u64;
+    for message in RecordingReader::from_bytes(&bytes) {
+        count += 1;
+        payload += message.data.len() as u64;
+    }
+    let read_s = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let mut decoded = 0u64;
+    for message in RecordingReader::from_bytes(&bytes) {
+        decode_any(&message);
+        decoded += 1;
+    }
+    let decode_s = start.elapsed().as_secs_f64();
+    println!(
+        "read_back: {count} messages ({:.1} MB of CDR) read in {read_s:.3} s: {:.0} messages/s, {:.0} MB/s; read and decoded in {decode_s:.3} s: {:.0} messages/s, {:.0}x real time",
+        payload as f64 / 1e6,
+        count as f64 / read_s,
+        payload as f64 / read_s / 1e6,
+        decoded as f64 / decode_s,
+        100.0 / decode_s,
+    );
+}
+
+fn decode_any(message: &RecordedMessage) {
+    use handsight_bridge::mcap::msgs::{
+        geometry_msgs::*, handsight_msgs::*, sensor_msgs::PointCloud2, tf2_msgs::TFMessage,
+        visualization_msgs::MarkerArray,
+    };
+    fn go<T: RosMessage>(message: &RecordedMessage) {
+        std::hint::black_box(message.decode::<T>().unwrap());
+    }
+    match &*message.type_name {
+        "geometry_msgs/msg/WrenchStamped" => go::<WrenchStamped>(message),
+        "geometry_msgs/msg/PoseStamped" => go::<PoseStamped>(message),
+        "geometry_msgs/msg/TwistStamped" => go::<TwistStamped>(message),
+        "handsight_msgs/msg/SkinFrame" => go::<SkinFrame>(message),
+        "sensor_msgs/msg/PointCloud2" => go::<PointCloud2>(message),
+        "tf2_msgs/msg/TFMessage" => go::<TFMessage>(message),
+        "visualization_msgs/msg/MarkerArray" => go::<MarkerArray>(message),
+        "handsight_msgs/msg/ClassifierBelief" => go::<ClassifierBelief>(message),
+        "handsight_msgs/msg/TreeTransition" => go::<TreeTransition>(message),
+        "handsight_msgs/msg/MissionOutcome" => go::<MissionOutcome>(message),
+        other => panic!("no decoder for {other}"),
+    }
 }
 
 fn record_one_second(c: &mut Criterion) {
@@ -190,6 +257,7 @@ criterion_group!(benches, record_one_second);
 
 fn main() {
     long_run();
+    read_back();
     benches();
     Criterion::default().configure_from_args().final_summary();
 }
