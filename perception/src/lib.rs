@@ -9,8 +9,10 @@ mod augmentation;
 mod batch;
 mod calibrated_classifier;
 mod classes;
+mod contact;
 mod dual_head_network;
 mod error;
+mod frame_features;
 mod fusion;
 mod learned_classifier;
 mod learned_config;
@@ -23,7 +25,9 @@ mod posterior;
 mod representation_config;
 mod seeded_init;
 mod stream_encoder;
+mod tactile_point_cloud;
 mod training;
+mod virtual_wrench;
 mod voting;
 mod window;
 mod windowing;
@@ -33,8 +37,10 @@ pub use augmentation::AugmentationConfig;
 pub use batch::Batch;
 pub use calibrated_classifier::{CalibratedClassifier, CalibratedConfig};
 pub use classes::{Label, WeightClass, NEGATIVE_OBJECT, OBJECT_CLASSES, WEIGHT_CLASSES};
+pub use contact::{contact_normal, detect_contacts, ContactSet, ObjectCentreEstimator};
 pub use dual_head_network::{DualHeadNetwork, Logits};
 pub use error::PerceptionError;
+pub use frame_features::frame_features;
 pub use fusion::{fuse, max_confidence, FusedEstimate, FusionConfig, FusionRule};
 pub use learned_classifier::{
     LearnedClassifier, WindowLogits, ARCHITECTURE_FILE, MODEL_FORMAT, NORMALISATION_FILE,
@@ -53,9 +59,13 @@ pub use posterior::{argmax, ArgMax, Posterior};
 pub use representation_config::{ContactConfig, RepresentationConfig};
 pub use seeded_init::seeded_init;
 pub use stream_encoder::StreamEncoder;
+pub use tactile_point_cloud::{
+    displacement_m, hand_points, point_position_m, tactile_point_cloud, TactilePointCloud,
+};
 pub use training::{
     evaluate, train, EpochReport, Example, Metrics, TrainingConfig, TrainingOutcome,
 };
+pub use virtual_wrench::{skin_wrenches, SkinWrenches};
 pub use voting::{majority_vote, ClassVote, Vote, VoteOutcome};
 pub use window::{modality_name, FrameFeatures, Window};
 pub use windowing::WindowingConfig;

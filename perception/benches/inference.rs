@@ -1,0 +1,58 @@
+//! One window's inference through the learned classifier (both heads), on
+//! one core: the default architecture, T = 100 frames, all five modalities.
+//! Run: `cargo bench -p handsight-perception --bench inference -- --warm-up-time 1 --measurement-time 3`.
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use handsight_perception::{
+    Availability, FrameFeatures, LearnedClassifier, LearnedConfig, NormalisationStats,
+    ObjectClassifier, Window, CELLS,
+};
+
+fn window(frames: usize) -> Window {
+    let out: Vec<FrameFeatures> = (0..frames)
+        .map(|t| {
+            let mut f = FrameFeatures::default();
+            for (c, p) in f.point_cloud.iter_mut().enumerate() {
+                let x = 0.001 * (c + t) as f32;
+                *p = [x, 0.5 * x, 0.2, 0.3, 0.4, 0.1];
+            }
+            f.raw_skin
+                .iter_mut()
+                .enumerate()
+                .for_each(|(i, v)| *v = (i % 7) as f32 * 0.1);
+            f.skin_wrenches[2] = 0.5 + 0.01 * t as f32;
+            f.wrist_wrench[2] = -1.0;
+            f.pose = [0.4, 0.1, 0.2 + 0.001 * t as f32, 0.0, 0.0, 0.0, 1.0];
+            f
+        })
+        .collect();
+    let mut mask = [false; CELLS];
+    mask[..44].fill(true);
+    Window::from_frames(&out, mask, Availability::all()).expect("valid window")
+}
+
+fn inference(c: &mut Criterion) {
+    let config = LearnedConfig::default();
+    let w = window(config.window_frames);
+    let stats = NormalisationStats::fit([&w]).expect("stats");
+    let mut model = LearnedClassifier::new(config, stats, 0).expect("model");
+    c.bench_function(
+        "learned classifier, one window (T=100, M12345), 1 thread",
+        |b| b.iter(|| model.classify(std::hint::black_box(&w)).expect("classify")),
+    );
+}
+
+fn configured() -> Criterion {
+    // candle's CPU kernels read RAYON_NUM_THREADS: one core, as the target says.
+    if std::env::var_os("RAYON_NUM_THREADS").is_none() {
+        std::env::set_var("RAYON_NUM_THREADS", "1");
+    }
+    Criterion::default()
+}
+
+criterion_group! {
+    name = benches;
+    config = configured();
+    targets = inference
+}
+criterion_main!(benches);
