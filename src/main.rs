@@ -6,6 +6,7 @@ use clap::{Parser, Subcommand};
 
 mod forces;
 mod replay_command;
+mod sim_command;
 mod tree_command;
 
 /// handsight: robot task-level control with behaviour trees.
@@ -25,6 +26,9 @@ enum Command {
     Forces(forces::ForcesArgs),
     /// Summarise an MCAP recording: topics, counts, duration, mission outcome.
     Replay(replay_command::ReplayArgs),
+    /// The simulated robot: draw a scene.
+    #[command(subcommand)]
+    Sim(sim_command::SimCommand),
 }
 
 fn main() -> ExitCode {
@@ -33,5 +37,6 @@ fn main() -> ExitCode {
         Command::Tree(command) => tree_command::run(command),
         Command::Forces(args) => forces::run(args),
         Command::Replay(args) => replay_command::run(args),
+        Command::Sim(command) => sim_command::run(command),
     }
 }

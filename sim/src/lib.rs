@@ -15,6 +15,7 @@ mod object_shape;
 mod scene;
 mod sim_robot;
 mod skin_sensor;
+mod top_view_svg;
 
 pub use catalogue::{Catalogue, ObjectShape, ObjectSpec, WeightClass, WeightVariant};
 pub use config::{HandDriveConfig, SimConfig, SkinNoiseConfig, WorldConfig, WristFtConfig};
@@ -26,3 +27,4 @@ pub use object_shape::{collision_shape, rest_height_m};
 pub use scene::{Placement, Scene};
 pub use sim_robot::{palm_forward, SimRobot};
 pub use skin_sensor::SkinSensor;
+pub use top_view_svg::top_view_svg;

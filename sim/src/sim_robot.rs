@@ -272,6 +272,11 @@ impl SimRobot {
         to_f64_iso(self.bodies[self.hands[hand].body].position())
     }
 
+    /// The scene's placements, in object order (shapes, names, weights).
+    pub fn placements(&self) -> impl Iterator<Item = &Placement> {
+        self.objects.iter().map(|o| &o.placement)
+    }
+
     /// The number of objects in the world.
     pub fn object_count(&self) -> usize {
         self.objects.len()
