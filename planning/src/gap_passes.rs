@@ -12,31 +12,69 @@
 
 use nalgebra::Point2;
 
-use crate::reachability::{Reach, COVER_TOLERANCE_M};
+use crate::reachability::{Reach, COVER_TOLERANCE_M, ZONE_TOLERANCE_M};
 
 /// One low pass, from `from` to `to` along x.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Pass {
     pub from: Point2<f64>,
     pub to: Point2<f64>,
+    /// The free stretch of its line it lies in (x range).
+    pub stretch: (f64, f64),
+}
+
+impl Pass {
+    /// The pass grown along its stretch to at least `min_len_m` (or the
+    /// whole stretch), keeping its direction.
+    pub fn extended(&self, min_len_m: f64) -> Pass {
+        let len = (self.to.x - self.from.x).abs();
+        if len >= min_len_m {
+            return *self;
+        }
+        let (a, b) = self.stretch;
+        let (lo, hi) = (self.from.x.min(self.to.x), self.from.x.max(self.to.x));
+        let grow = (min_len_m - len) / 2.0;
+        let mut lo2 = (lo - grow).max(a);
+        let mut hi2 = (hi + grow).min(b);
+        // Give what one side lacks to the other.
+        lo2 = (lo2 - (hi + grow - hi2)).max(a);
+        hi2 = (hi2 + (lo2 - (lo - grow)).max(0.0)).min(b);
+        let y = self.from.y;
+        let (from, to) = if self.from.x <= self.to.x {
+            (lo2, hi2)
+        } else {
+            (hi2, lo2)
+        };
+        Pass {
+            from: Point2::new(from, y),
+            to: Point2::new(to, y),
+            stretch: self.stretch,
+        }
+    }
 }
 
 /// Stretches of the line at `y` (hand-centre x intervals, closed) where the
 /// hand at sweep height is clear of every zone.
 fn free_intervals(reach: &Reach, y: f64) -> Vec<(f64, f64)> {
+    let e = ZONE_TOLERANCE_M;
     let mut out = vec![(reach.bounds.lo.x, reach.bounds.hi.x)];
-    for z in reach.zones.iter().filter(|z| z.lo.y < y && y < z.hi.y) {
+    for z in reach
+        .zones
+        .iter()
+        .filter(|z| z.lo.y + e < y && y < z.hi.y - e)
+    {
+        let (zl, zh) = (z.lo.x + e, z.hi.x - e);
         let mut next = Vec::with_capacity(out.len() + 1);
         for &(a, b) in &out {
-            if z.hi.x <= a || z.lo.x >= b {
+            if zh <= a || zl >= b {
                 next.push((a, b));
                 continue;
             }
-            if a <= z.lo.x {
-                next.push((a, z.lo.x));
+            if a <= zl {
+                next.push((a, zl));
             }
-            if z.hi.x <= b {
-                next.push((z.hi.x, b));
+            if zh <= b {
+                next.push((zh, b));
             }
         }
         out = next;
@@ -115,10 +153,17 @@ pub(crate) fn plan_passes(
             }
             None => true,
         });
-        passes.extend(spans.into_iter().flatten().map(|(a, b)| Pass {
-            from: Point2::new(a, *y),
-            to: Point2::new(b, *y),
-        }));
+        passes.extend(
+            spans
+                .into_iter()
+                .zip(stretches)
+                .filter_map(|(span, st)| span.map(|sp| (sp, *st)))
+                .map(|((a, b), stretch)| Pass {
+                    from: Point2::new(a, *y),
+                    to: Point2::new(b, *y),
+                    stretch,
+                }),
+        );
     }
     order_nearest_first(passes, start)
 }
@@ -144,6 +189,7 @@ fn order_nearest_first(mut passes: Vec<Pass>, start: &Point2<f64>) -> Vec<Pass> 
             Pass {
                 from: p.to,
                 to: p.from,
+                stretch: p.stretch,
             }
         } else {
             p

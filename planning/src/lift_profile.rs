@@ -158,7 +158,8 @@ impl LiftProfile {
                 // the hand `lift_clearance_m` off the region: no lift.
                 let crossing = segment_in_rect(&a, &b, &lo, &hi).filter(|&(t0, t1)| {
                     let m = a + (b - a) * ((t0 + t1) / 2.0);
-                    m.x > lo.x && m.x < hi.x && m.y > lo.y && m.y < hi.y
+                    let e = crate::reachability::ZONE_TOLERANCE_M;
+                    m.x > lo.x + e && m.x < hi.x - e && m.y > lo.y + e && m.y < hi.y - e
                 });
                 if let Some((t0, t1)) = crossing {
                     let len = s[i] - s[i - 1];

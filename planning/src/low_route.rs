@@ -22,12 +22,16 @@ fn blocked(zones: &[Zone], a: &Point2<f64>, b: &Point2<f64>) -> bool {
 }
 
 /// The corners to pass between `a` and `b` (neither included); empty when
-/// the straight move is clear or when no low way exists (then the move is
-/// left straight and the height profile lifts it).
-pub(crate) fn low_route(reach: &Reach, a: &Point2<f64>, b: &Point2<f64>) -> Vec<Point2<f64>> {
+/// the straight move is clear, `None` when no low way exists (then the move
+/// is left straight and the height profile lifts it).
+pub(crate) fn low_route(
+    reach: &Reach,
+    a: &Point2<f64>,
+    b: &Point2<f64>,
+) -> Option<Vec<Point2<f64>>> {
     let zones = &reach.zones;
     if !blocked(zones, a, b) {
-        return Vec::new();
+        return Some(Vec::new());
     }
     let mut nodes = vec![*a, *b];
     for z in zones {
@@ -53,7 +57,7 @@ pub(crate) fn low_route(reach: &Reach, a: &Point2<f64>, b: &Point2<f64>) -> Vec<
             .filter(|&i| !done[i] && dist[i].is_finite())
             .min_by(|&i, &j| dist[i].total_cmp(&dist[j]))
         else {
-            return Vec::new();
+            return None;
         };
         if u == 1 {
             break;
@@ -77,5 +81,5 @@ pub(crate) fn low_route(reach: &Reach, a: &Point2<f64>, b: &Point2<f64>) -> Vec<
         v = prev[v];
     }
     out.reverse();
-    out
+    Some(out)
 }

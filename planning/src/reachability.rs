@@ -24,6 +24,13 @@ use crate::{CollisionRegion, ZigzagConfig};
 /// tightened, so that rounding never decides coverage.
 pub(crate) const COVER_TOLERANCE_M: f64 = 1e-7;
 
+/// How far inside a zone's edge a hand centre must be to count as inside:
+/// zones that touch (two regions exactly two clearances apart) leave a
+/// corridor of zero width whatever the rounding, and every test of "inside"
+/// (reach, gap passes, low routes, lifts) agrees on it. The hand there is
+/// still `lift_clearance_m` off each region (and the parry check decides).
+pub(crate) const ZONE_TOLERANCE_M: f64 = 1e-9;
+
 /// A clearance zone: the hand centre strictly inside it must be at least
 /// `clear_z_m` high.
 #[derive(Debug, Clone, Copy)]
@@ -35,7 +42,8 @@ pub(crate) struct Zone {
 
 impl Zone {
     pub fn strictly_contains(&self, p: &Point2<f64>) -> bool {
-        p.x > self.lo.x && p.x < self.hi.x && p.y > self.lo.y && p.y < self.hi.y
+        let e = ZONE_TOLERANCE_M;
+        p.x > self.lo.x + e && p.x < self.hi.x - e && p.y > self.lo.y + e && p.y < self.hi.y - e
     }
 }
 

@@ -9,7 +9,7 @@
 use nalgebra::{Isometry3, Point2, Translation3, UnitQuaternion};
 
 use crate::connector::CentreBounds;
-use crate::gap_passes::plan_passes;
+use crate::gap_passes::{plan_passes, Pass};
 use crate::keep_out::route_around;
 use crate::lift_profile::{Footprint, LiftProfile};
 use crate::low_route::low_route;
@@ -88,6 +88,68 @@ fn target_columns(ctx: &PathContext, reach: &Reach, known: &[bool]) -> Vec<Point
     out
 }
 
+/// The longest ramp any zone needs (what a lifted move can spill over).
+fn max_ramp_m(ctx: &PathContext, reach: &Reach) -> f64 {
+    let z = &ctx.cfg.zigzag;
+    reach
+        .zones
+        .iter()
+        .filter(|zone| zone.clear_z_m.is_finite())
+        .map(|zone| {
+            z.min_ramp_length_m.max(
+                std::f64::consts::FRAC_PI_2 * (zone.clear_z_m - ctx.sweep_z_m) / z.max_ramp_slope,
+            )
+        })
+        .fold(0.0, f64::max)
+}
+
+/// Most back-and-forth runs of one pass (a pass next to a lifted move is
+/// run repeatedly so that the ramp's spill onto it is made good).
+const MAX_PASS_REPEATS: usize = 12;
+
+/// The flat tour from `start` through the passes. Between passes it goes
+/// low round the zones where it can. Where it cannot, the move is lifted
+/// and its ramps spill, along the path, onto the pass it leaves and the one
+/// it reaches; such a pass is grown along its free stretch and run back and
+/// forth until one full run lies beyond the spill (`ramp_m` each side).
+fn tour_over(reach: &Reach, passes: &[Pass], start: Point2<f64>, ramp_m: f64) -> Vec<Point2<f64>> {
+    let mut tour = vec![start];
+    let lifted_before: Vec<bool> = passes
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let from = if i == 0 { start } else { passes[i - 1].to };
+            low_route(reach, &from, &p.from).is_none()
+        })
+        .collect();
+    for (i, p) in passes.iter().enumerate() {
+        let lifted_in = lifted_before[i];
+        let lifted_out = lifted_before.get(i + 1).copied().unwrap_or(false);
+        let at = *tour.last().expect("tour starts at the lanes' end");
+        if let Some(route) = low_route(reach, &at, &p.from) {
+            tour.extend(route);
+        }
+        let spill = ramp_m * (u8::from(lifted_in) + u8::from(lifted_out)) as f64;
+        if spill == 0.0 {
+            tour.push(p.from);
+            tour.push(p.to);
+            continue;
+        }
+        let q = p.extended(2.0 * ramp_m);
+        let len = (q.to.x - q.from.x).abs();
+        let runs = if len < 1e-6 {
+            1
+        } else {
+            ((1.0 + spill / len).ceil() as usize).clamp(1, MAX_PASS_REPEATS)
+        };
+        tour.push(q.from);
+        for k in 0..runs {
+            tour.push(if k % 2 == 0 { q.to } else { q.from });
+        }
+    }
+    tour
+}
+
 /// The path over `lanes` (lane arc lengths `lane_s`, lanes at `lane_ys`)
 /// past `regions`, followed by gap passes over what it would leave unknown
 /// beyond `known` (indexed like the grid).
@@ -147,13 +209,8 @@ pub(crate) fn plan_search_path(
             if passes.is_empty() {
                 break;
             }
-            let mut tour = vec![here];
-            for p in &passes {
-                let at = *tour.last().expect("tour starts at the lanes' end");
-                tour.extend(low_route(&reach, &at, &p.from));
-                tour.push(p.from);
-                tour.push(p.to);
-            }
+            let tour = tour_over(&reach, &passes, here, max_ramp_m(ctx, &reach));
+            let mut tour = tour;
             for (lo, hi) in ctx.keep_out_rects {
                 tour = route_around(&tour, lo, hi, &ctx.bounds);
             }
