@@ -53,12 +53,9 @@ pub(crate) fn low_route(
     let mut done = vec![false; n];
     dist[0] = 0.0;
     loop {
-        let Some(u) = (0..n)
+        let u = (0..n)
             .filter(|&i| !done[i] && dist[i].is_finite())
-            .min_by(|&i, &j| dist[i].total_cmp(&dist[j]))
-        else {
-            return None;
-        };
+            .min_by(|&i, &j| dist[i].total_cmp(&dist[j]))?;
         if u == 1 {
             break;
         }

@@ -34,6 +34,13 @@ proptest! {
         let arm = if left { Arm::Left } else { Arm::Right };
         // The planner checks itself with parry and would return an error.
         let plan = plan_zigzag(&m.arm_region(arm), &cfg, &regions).unwrap();
+        // The footprint stays inside the arm's region (gap passes included).
+        let region = m.arm_region(arm);
+        for w in &plan.waypoints {
+            let p = w.position_m;
+            prop_assert!(p.x - HAND[0] >= region.min_xy_m[0] - 1e-9 && p.x + HAND[0] <= region.max_xy_m[0] + 1e-9, "{:?}", p);
+            prop_assert!(p.y - HAND[1] >= region.min_xy_m[1] - 1e-9 && p.y + HAND[1] <= region.max_xy_m[1] + 1e-9, "{:?}", p);
+        }
         // An independent check, sampled every millimetre.
         for w in plan.waypoints.windows(2) {
             let (a, b) = (w[0].position_m, w[1].position_m);
@@ -100,6 +107,11 @@ proptest! {
                 prop_assert!(path[..exit].iter().all(|w| w.position_m.z == hand.z));
                 if exit > 0 {
                     prop_assert!(!zone(&path[from].position_m));
+                    // The step ends inside the arm's region.
+                    let region = m.arm_region(Arm::Right);
+                    let p = path[from].position_m;
+                    prop_assert!(p.x - HAND[0] >= region.min_xy_m[0] - 1e-9 && p.x + HAND[0] <= region.max_xy_m[0] + 1e-9, "{:?}", p);
+                    prop_assert!(p.y - HAND[1] >= region.min_xy_m[1] - 1e-9 && p.y + HAND[1] <= region.max_xy_m[1] + 1e-9, "{:?}", p);
                 }
                 for w in path[from..].windows(2) {
                     let (a, b) = (w[0].position_m, w[1].position_m);
@@ -154,6 +166,14 @@ proptest! {
         let path = active.waypoints();
         let margin = cfg.map.collision_margin_m;
         let from = active.exit_step_len().saturating_sub(1);
+        // The detour round the stopped hand stays inside the map.
+        let lo = m.grid().origin_m();
+        let hi = m.grid().max_corner_m();
+        for w in &path[from..] {
+            let p = w.position_m;
+            prop_assert!(p.x - HAND[0] >= lo.x - 1e-9 && p.x + HAND[0] <= hi.x + 1e-9, "{:?}", p);
+            prop_assert!(p.y - HAND[1] >= lo.y - 1e-9 && p.y + HAND[1] <= hi.y + 1e-9, "{:?}", p);
+        }
         for w in path[from..].windows(2) {
             let (a, b) = (w[0].position_m, w[1].position_m);
             let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
