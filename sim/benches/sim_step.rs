@@ -45,25 +45,57 @@ fn sweep(robot: &mut SimRobot) -> f64 {
     checksum
 }
 
+/// A mission starts from a settled scene: objects at rest sleep until a
+/// hand touches them.
+fn settled(config: &SimConfig, scene: &Scene) -> SimRobot {
+    let mut robot = SimRobot::new(config.clone(), scene).unwrap();
+    for _ in 0..SETTLE_FRAMES {
+        robot.step(DT_S).unwrap();
+    }
+    robot
+}
+
 fn bench(c: &mut Criterion) {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs");
     let catalogue = Catalogue::load(&dir.join("objects.toml")).unwrap();
     let config = SimConfig::load(&dir.join("sim.toml")).unwrap();
+    // The machine is shared, so wall time includes waiting for a core; the
+    // thread's scheduler statistics give the CPU time actually spent.
+    let on_cpu_ns = || {
+        std::fs::read_to_string("/proc/thread-self/schedstat")
+            .ok()
+            .and_then(|s| s.split_whitespace().next()?.parse::<u64>().ok())
+    };
+    let runs = 5;
+    for count in [0, 5, 10, 20] {
+        let s = scene(count, &catalogue, &config);
+        let mut cpu_ns = 0u64;
+        let mut wall_s = 0.0;
+        for _ in 0..runs {
+            let mut robot = settled(&config, &s);
+            let (cpu0, wall0) = (on_cpu_ns(), std::time::Instant::now());
+            black_box(sweep(&mut robot));
+            wall_s += wall0.elapsed().as_secs_f64();
+            if let (Some(a), Some(b)) = (cpu0, on_cpu_ns()) {
+                cpu_ns += b - a;
+            }
+        }
+        let simulated_s = runs as f64 * FRAMES as f64 * DT_S;
+        eprintln!(
+            "{count:2} objects: real-time factor {:.1}x on-CPU ({:.2} ms CPU per 2 s), {:.1}x wall",
+            simulated_s / (cpu_ns as f64 * 1e-9),
+            cpu_ns as f64 * 1e-6 / runs as f64,
+            simulated_s / wall_s
+        );
+    }
+
     let mut group = c.benchmark_group("sim_2s_two_hands_sweeping");
     group.sample_size(10);
     for count in [0, 5, 10, 20] {
         let s = scene(count, &catalogue, &config);
         group.bench_function(format!("{count}_objects"), |b| {
             b.iter_batched(
-                || {
-                    // A mission starts from a settled scene: objects at rest
-                    // sleep until a hand touches them.
-                    let mut robot = SimRobot::new(config.clone(), &s).unwrap();
-                    for _ in 0..SETTLE_FRAMES {
-                        robot.step(DT_S).unwrap();
-                    }
-                    robot
-                },
+                || settled(&config, &s),
                 |mut robot| black_box(sweep(&mut robot)),
                 BatchSize::LargeInput,
             )
