@@ -1,7 +1,7 @@
 //! A pre-norm transformer encoder layer: multi-head self-attention with an
 //! optional key mask, then a feed-forward layer, each with a residual.
 
-use candle_core::{Module, Result, Tensor, D};
+use candle_core::{Module, Result, Tensor};
 use candle_nn::{layer_norm, linear, LayerNorm, Linear, VarBuilder};
 
 /// One transformer encoder layer of width `d` with `heads` heads.
@@ -49,7 +49,7 @@ impl AttentionBlock {
         if let Some(bias) = key_bias {
             scores = scores.broadcast_add(&bias.reshape((b, 1, 1, l))?)?;
         }
-        let attention = candle_nn::ops::softmax(&scores, D::Minus1)?;
+        let attention = candle_nn::ops::softmax_last_dim(&scores)?;
         let out = attention.matmul(&v)?.transpose(1, 2)?.reshape((b, l, d))?;
         let x = (x + self.projection.forward(&out)?)?;
         let ff = self.feed_forward_out.forward(

@@ -39,7 +39,7 @@ impl Default for LearnedConfig {
             stream_layers: 1,
             conv_kernel_frames: 5,
             conv_stride_frames: 4,
-            point_cloud_frame_stride: 5,
+            point_cloud_frame_stride: 10,
             window_frames: 100,
         }
     }

@@ -1,0 +1,70 @@
+//! One push, end to end: cut its frames into windows, classify each, vote.
+
+use crate::{
+    majority_vote, Availability, FrameFeatures, ObjectClassifier, PerceptionError, Posterior,
+    VoteOutcome, Window, WindowingConfig, CELLS,
+};
+
+/// What one push gives: every window's posterior, in order, and their vote.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PushClassification {
+    /// One posterior per window (empty when the push was shorter than `T`).
+    pub posteriors: Vec<Posterior>,
+    /// Their majority vote.
+    pub vote: VoteOutcome,
+}
+
+/// Classifies the frames of one push with `classifier`: windows of
+/// `windowing`, each with `hand_mask` and `availability`, then the majority
+/// vote. A push shorter than one window gives [`VoteOutcome::NoWindows`].
+pub fn classify_push(
+    classifier: &mut dyn ObjectClassifier,
+    frames: &[FrameFeatures],
+    hand_mask: [bool; CELLS],
+    availability: Availability,
+    windowing: &WindowingConfig,
+) -> Result<PushClassification, PerceptionError> {
+    windowing.validate()?;
+    let windows = windowing
+        .windows(frames)
+        .map(|w| Window::from_frames(w, hand_mask, availability))
+        .collect::<Result<Vec<_>, _>>()?;
+    let posteriors = classifier.classify_all(&windows)?;
+    let vote = majority_vote(&posteriors);
+    Ok(PushClassification { posteriors, vote })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{CalibratedClassifier, CalibratedConfig, Label, WeightClass};
+
+    #[test]
+    fn a_push_is_windowed_classified_and_voted() {
+        let mut c = CalibratedClassifier::new(CalibratedConfig::default(), 1).unwrap();
+        c.set_truth(Label::new(5, WeightClass::Medium).unwrap())
+            .unwrap();
+        let frames = vec![FrameFeatures::default(); 200];
+        let r = classify_push(
+            &mut c,
+            &frames,
+            [true; CELLS],
+            Availability::all(),
+            &WindowingConfig::default(),
+        )
+        .unwrap();
+        assert_eq!(r.posteriors.len(), 3);
+        let v = r.vote.vote().unwrap();
+        assert_eq!((v.object.votes, v.object.windows), (3, 3));
+        let short = classify_push(
+            &mut c,
+            &frames[..99],
+            [true; CELLS],
+            Availability::all(),
+            &WindowingConfig::default(),
+        )
+        .unwrap();
+        assert_eq!(short.vote, VoteOutcome::NoWindows);
+        assert!(short.posteriors.is_empty());
+    }
+}
