@@ -1,6 +1,6 @@
 //! Planning speed: a zig-zag path over one arm's region past three
-//! collision regions (lift profile, sampling and the parry check), and a
-//! bimanual grasp synthesis.
+//! collision regions (lift profile, gap passes, sampling and the parry
+//! check), the same without gap passes, and a bimanual grasp synthesis.
 //!
 //! `cargo bench -p handsight-planning --bench zigzag -- --warm-up-time 1 --measurement-time 3`
 
@@ -29,6 +29,11 @@ fn bench(c: &mut Criterion) {
         .collect();
     c.bench_function("zigzag_plan_3_regions", |b| {
         b.iter(|| black_box(plan_zigzag(&region, &cfg, black_box(&regions)).unwrap()))
+    });
+    let mut no_gaps = cfg.clone();
+    no_gaps.zigzag.gap_pass_rounds = 0;
+    c.bench_function("zigzag_plan_3_regions_no_gap_passes", |b| {
+        b.iter(|| black_box(plan_zigzag(&region, &no_gaps, black_box(&regions)).unwrap()))
     });
     c.bench_function("zigzag_plan_empty", |b| {
         b.iter(|| black_box(plan_zigzag(&region, &cfg, &[]).unwrap()))

@@ -190,7 +190,14 @@ pub(crate) fn plan_search_path(
             z,
         );
         let step = ctx.cfg.hand.sweep_rotation_step_m;
-        for _ in 0..z.gap_pass_rounds {
+        // Lanes at sweep height cover every column they pass: without a
+        // zone there is nothing for gap passes to find.
+        let rounds = if reach.zones.is_empty() {
+            0
+        } else {
+            z.gap_pass_rounds
+        };
+        for _ in 0..rounds {
             let mut predicted = known.to_vec();
             mark_swept(
                 ctx.grid,

@@ -518,3 +518,38 @@ fn a_malformed_collision_region_is_an_error() {
     let e = plan_zigzag(&m.arm_region(Arm::Left), &c, &[bad]).unwrap_err();
     assert!(e.to_string().contains("collision region 0"), "{e}");
 }
+
+#[test]
+fn after_the_path_ends_replanning_with_the_map_covers_what_it_still_lacks() {
+    let c = cfg();
+    let mut m = map();
+    label_box(&mut m, [0.55, 0.25], [0.04, 0.03], 0.09, false);
+    let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
+    run(&mut s, &mut m, None);
+    assert!(matches!(s.status(&m), SearchStatus::Done { .. }));
+    // A push moved something: a patch away from the box is unknown again.
+    let cleared = m
+        .clear_region(
+            &Point3::new(0.70, 0.05, 0.0),
+            &Point3::new(0.80, 0.12, 0.16),
+        )
+        .unwrap();
+    assert!(cleared > 0);
+    assert!(matches!(s.status(&m), SearchStatus::Exhausted { .. }));
+    let hand = s.waypoints().last().unwrap().position_m;
+    s.replan_with_map(&hand, &m).unwrap();
+    assert!(s.next_pose().is_some());
+    assert_clear_of(s.waypoints(), &m.collision_regions());
+    // Smooth from where the connecting move (vertical legs) meets the path.
+    let from = s
+        .waypoints()
+        .iter()
+        .position(|w| w.lane_s_m.is_some())
+        .unwrap();
+    assert_smooth(&s.waypoints()[from..], c.zigzag.max_ramp_slope);
+    run(&mut s, &mut m, Some(hand));
+    match s.status(&m) {
+        SearchStatus::Done { coverage } => assert_eq!(coverage.fraction(), 1.0),
+        other => panic!("expected done, got {other:?}"),
+    }
+}
