@@ -1,11 +1,13 @@
 //! One window's inference through the learned classifier (both heads), on
-//! one core: the default architecture, T = 100 frames, all five modalities.
+//! one core: the default architecture, T = 100 frames, all five modalities;
+//! and one training step at batch 32.
 //! Run: `cargo bench -p handsight-perception --bench inference -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use handsight_perception::{
-    Availability, FrameFeatures, LearnedClassifier, LearnedConfig, NormalisationStats,
-    ObjectClassifier, Window, CELLS,
+    train, AugmentationConfig, Availability, Example, FrameFeatures, Label, LearnedClassifier,
+    LearnedConfig, NormalisationStats, ObjectClassifier, TrainingConfig, WeightClass, Window,
+    CELLS,
 };
 
 fn window(frames: usize) -> Window {
@@ -42,6 +44,40 @@ fn inference(c: &mut Criterion) {
     );
 }
 
+/// One training epoch of one AdamW step on 32 windows (augmented), plus the
+/// statistics fit and a one-window validation: the cost of a step at the
+/// default architecture, for planning training runs.
+fn training_step(c: &mut Criterion) {
+    let config = LearnedConfig::default();
+    let examples: Vec<Example> = (0..33)
+        .map(|i| Example {
+            window: window(config.window_frames),
+            label: Label::new(i % 34, WeightClass::ALL[i % 4]).expect("label"),
+        })
+        .collect();
+    let training = TrainingConfig {
+        max_epochs: 1,
+        batch_size: 32,
+        ..TrainingConfig::default()
+    };
+    let mut group = c.benchmark_group("training");
+    group.sample_size(10);
+    group.bench_function("one AdamW step, batch 32 (T=100, M12345), 1 thread", |b| {
+        b.iter(|| {
+            train(
+                &config,
+                &AugmentationConfig::default(),
+                &training,
+                &examples[..32],
+                &examples[32..],
+                |_| {},
+            )
+            .expect("train")
+        })
+    });
+    group.finish();
+}
+
 fn configured() -> Criterion {
     // candle's CPU kernels read RAYON_NUM_THREADS: one core, as the target says.
     if std::env::var_os("RAYON_NUM_THREADS").is_none() {
@@ -53,6 +89,6 @@ fn configured() -> Criterion {
 criterion_group! {
     name = benches;
     config = configured();
-    targets = inference
+    targets = inference, training_step
 }
 criterion_main!(benches);
