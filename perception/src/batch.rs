@@ -27,6 +27,7 @@ impl Batch {
         config: &LearnedConfig,
         device: &Device,
     ) -> Result<Self, PerceptionError> {
+        config.validate()?;
         let b = windows.len();
         if b == 0 {
             return Err(PerceptionError::BadInput {

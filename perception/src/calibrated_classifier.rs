@@ -156,8 +156,9 @@ impl CalibratedClassifier {
         Ok(())
     }
 
-    /// Draws one prediction for an object whose truth is `truth`.
-    pub fn draw(&mut self, truth: Label) -> Posterior {
+    /// Draws one prediction for an object whose truth is `truth` (checked by
+    /// the caller).
+    fn draw(&mut self, truth: Label) -> Posterior {
         let c = &self.config;
         let object_right = self.rng.random::<f64>() < c.object_accuracy;
         let weight_right_p = if object_right {

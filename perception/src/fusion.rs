@@ -121,6 +121,10 @@ pub fn fuse(
     config: &FusionConfig,
 ) -> Result<Option<FusedEstimate>, PerceptionError> {
     config.validate()?;
+    for (i, p) in posteriors.iter().enumerate() {
+        check_distribution(&format!("posteriors[{i}].object"), &p.object)?;
+        check_distribution(&format!("posteriors[{i}].weight"), &p.weight)?;
+    }
     if posteriors.is_empty() {
         return Ok(None);
     }

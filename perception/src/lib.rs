@@ -56,7 +56,7 @@ pub use normalisation::NormalisationStats;
 pub use object_classifier::ObjectClassifier;
 pub use perception_config::{ClassifierKind, PerceptionConfig};
 pub use point_cloud_encoder::PointCloudEncoder;
-pub use posterior::{argmax, ArgMax, Posterior};
+pub use posterior::{ArgMax, Posterior};
 pub use push_classification::{classify_push, PushClassification};
 pub use representation_config::{ContactConfig, RepresentationConfig};
 pub use seeded_init::seeded_init;

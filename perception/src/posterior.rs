@@ -24,8 +24,9 @@ pub struct ArgMax {
     pub confidence: f64,
 }
 
-/// The argmax of `p` (lowest index on ties); `p` must not be empty.
-pub fn argmax(p: &[f64]) -> ArgMax {
+/// The argmax of `p` (lowest index on ties); `p` is one of the crate's
+/// fixed-size distributions, never empty.
+pub(crate) fn argmax(p: &[f64]) -> ArgMax {
     let mut best = ArgMax {
         class: 0,
         confidence: p[0],

@@ -8,7 +8,8 @@
 //! maximum softmax probability of the windows that voted for the winner, so
 //! a 2-to-1 vote of two 0.95 windows has confidence 0.95, not 2/3.
 
-use crate::{argmax, Posterior, OBJECT_CLASSES, WEIGHT_CLASSES};
+use crate::posterior::argmax;
+use crate::{Posterior, OBJECT_CLASSES, WEIGHT_CLASSES};
 
 /// The outcome of one head's vote.
 #[derive(Clone, Copy, Debug, PartialEq)]
