@@ -43,6 +43,10 @@ struct SimObject {
 /// The simulated bimanual tactile robot. Build it from a configuration and
 /// a scene, then drive it through [`Robot`]; [`SimRobot::ground_truth`] says
 /// what really happened.
+///
+/// Not simulated yet: the parallel gripper, wrist camera and soft fingers
+/// (later issues). A command's `gripper_width_m` is validated and otherwise
+/// ignored, and `Observation::gripper` stays `None`.
 pub struct SimRobot {
     config: SimConfig,
     layout: SkinLayout,
