@@ -21,6 +21,9 @@ pub(crate) struct Pass {
     pub to: Point2<f64>,
     /// The free stretch of its line it lies in (x range).
     pub stretch: (f64, f64),
+    /// For a probe: the lifted hand centre it visits from `from` (= `to`)
+    /// and returns from, for voxels only a raised hand can hold.
+    pub probe: Option<Point2<f64>>,
 }
 
 impl Pass {
@@ -49,6 +52,7 @@ impl Pass {
             from: Point2::new(from, y),
             to: Point2::new(to, y),
             stretch: self.stretch,
+            probe: self.probe,
         }
     }
 }
@@ -102,10 +106,12 @@ fn cover_from(
 }
 
 /// Passes that cover as many of the `targets` (column centres) as the
-/// hand can reach from sweep height, ordered nearest first from `start`.
+/// hand can reach from sweep height, plus the `probes`, ordered nearest
+/// first from `start`.
 pub(crate) fn plan_passes(
     reach: &Reach,
     targets: &[Point2<f64>],
+    probes: Vec<Pass>,
     lane_ys: &[f64],
     start: &Point2<f64>,
 ) -> Vec<Pass> {
@@ -162,9 +168,11 @@ pub(crate) fn plan_passes(
                     from: Point2::new(a, *y),
                     to: Point2::new(b, *y),
                     stretch,
+                    probe: None,
                 }),
         );
     }
+    passes.extend(probes);
     order_nearest_first(passes, start)
 }
 
@@ -190,6 +198,7 @@ fn order_nearest_first(mut passes: Vec<Pass>, start: &Point2<f64>) -> Vec<Pass> 
                 from: p.to,
                 to: p.from,
                 stretch: p.stretch,
+                probe: p.probe,
             }
         } else {
             p

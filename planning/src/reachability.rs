@@ -113,6 +113,11 @@ impl Reach {
     /// The lowest hand-centre height from which the hand's footprint holds
     /// the column centred at `c`, or `None` if no allowed centre does.
     pub fn column_min_z(&self, c: &Point2<f64>) -> Option<f64> {
+        self.column_best(c).map(|(h, _)| h)
+    }
+
+    /// [`Reach::column_min_z`] and a hand centre that attains it.
+    pub fn column_best(&self, c: &Point2<f64>) -> Option<(f64, Point2<f64>)> {
         let hx = self.hand.half_x_m - COVER_TOLERANCE_M;
         let hy = self.hand.half_y_m - COVER_TOLERANCE_M;
         let ax = (c.x - hx).max(self.bounds.lo.x);
@@ -131,7 +136,8 @@ impl Reach {
             .filter(|z| z.hi.x > ax && z.lo.x < bx && z.hi.y > ay && z.lo.y < by)
             .collect();
         if near.is_empty() {
-            return Some(self.sweep_z_m);
+            let p = Point2::new(c.x.clamp(ax, bx), c.y.clamp(ay, by));
+            return Some((self.sweep_z_m, p));
         }
         let mut xs = vec![ax, bx];
         let mut ys = vec![ay, by];
@@ -139,16 +145,45 @@ impl Reach {
             xs.extend([z.lo.x, z.hi.x].into_iter().filter(|&x| x > ax && x < bx));
             ys.extend([z.lo.y, z.hi.y].into_iter().filter(|&y| y > ay && y < by));
         }
-        let mut best: Option<f64> = None;
+        let mut best: Option<(f64, Point2<f64>)> = None;
         for &x in &xs {
             for &y in &ys {
-                let h = self.height_at(&Point2::new(x, y));
-                if h <= self.max_z_m && best.is_none_or(|b| h < b) {
-                    best = Some(h);
+                let p = Point2::new(x, y);
+                let h = self.height_at(&p);
+                if h <= self.max_z_m && best.is_none_or(|b| h < b.0) {
+                    best = Some((h, p));
                 }
             }
         }
         best
+    }
+
+    /// A point clear of every zone reached from `at` by one move along x
+    /// or y inside the bounds that crosses no zone needing more than
+    /// `height_m`: where a probe at `at` is entered from and left to.
+    pub fn approach(&self, at: &Point2<f64>, height_m: f64) -> Option<Point2<f64>> {
+        let nudge = 1e-6;
+        let mut candidates = Vec::new();
+        for z in &self.zones {
+            candidates.push(Point2::new(z.lo.x - nudge, at.y));
+            candidates.push(Point2::new(z.hi.x + nudge, at.y));
+            candidates.push(Point2::new(at.x, z.lo.y - nudge));
+            candidates.push(Point2::new(at.x, z.hi.y + nudge));
+        }
+        candidates
+            .into_iter()
+            .filter(|p| {
+                self.bounds.contains(p) && self.zones.iter().all(|z| !z.strictly_contains(p))
+            })
+            .filter(|p| {
+                self.zones.iter().all(|z| {
+                    z.clear_z_m <= height_m + 1e-12
+                        || crate::lift_profile::segment_in_rect(at, p, &z.lo, &z.hi).is_none_or(
+                            |(t0, t1)| !z.strictly_contains(&(at + (p - at) * ((t0 + t1) / 2.0))),
+                        )
+                })
+            })
+            .min_by(|a, b| (a - at).norm().total_cmp(&(b - at).norm()))
     }
 
     /// Whether the voxel centred at `v` is reachable, given its column's

@@ -61,10 +61,13 @@ pub(crate) fn mark_swept(
 }
 
 /// Column centres with a voxel that is unknown in `known` and that the
-/// hand can hold from sweep height.
-fn target_columns(ctx: &PathContext, reach: &Reach, known: &[bool]) -> Vec<Point2<f64>> {
+/// hand can hold from sweep height, and probes for the columns whose
+/// unknown voxels only a raised hand can hold (one per distinct hand
+/// centre).
+fn targets(ctx: &PathContext, reach: &Reach, known: &[bool]) -> (Vec<Point2<f64>>, Vec<Pass>) {
     let [nx, _, nz] = ctx.grid.dims();
-    let mut out = Vec::new();
+    let mut low = Vec::new();
+    let mut probes: Vec<Pass> = Vec::new();
     for ix in 0..nx {
         for &(b, e) in ctx.iy_ranges {
             for iy in b..e {
@@ -74,18 +77,32 @@ fn target_columns(ctx: &PathContext, reach: &Reach, known: &[bool]) -> Vec<Point
                 }
                 let c = ctx.grid.centre_m([ix, iy, 0]);
                 let xy = Point2::new(c.x, c.y);
-                let h = reach.column_min_z(&xy);
-                let wanted = (0..nz).any(|iz| {
-                    !known[start + iz]
-                        && reach.voxel_low_reachable(&ctx.grid.centre_m([ix, iy, iz]), h)
-                });
-                if wanted {
-                    out.push(xy);
+                let Some((h, at)) = reach.column_best(&xy) else {
+                    continue;
+                };
+                let unknown = |iz: usize| !known[start + iz];
+                let voxel = |iz: usize| ctx.grid.centre_m([ix, iy, iz]);
+                if (0..nz).any(|iz| unknown(iz) && reach.voxel_low_reachable(&voxel(iz), Some(h))) {
+                    low.push(xy);
+                } else if h > ctx.sweep_z_m
+                    && (0..nz).any(|iz| unknown(iz) && reach.voxel_reachable(&voxel(iz), Some(h)))
+                    && !probes
+                        .iter()
+                        .any(|p| p.probe.is_some_and(|q| (q - at).norm() < 1e-9))
+                {
+                    if let Some(from) = reach.approach(&at, h) {
+                        probes.push(Pass {
+                            from,
+                            to: from,
+                            stretch: (from.x, from.x),
+                            probe: Some(at),
+                        });
+                    }
                 }
             }
         }
     }
-    out
+    (low, probes)
 }
 
 /// The longest ramp any zone needs (what a lifted move can spill over).
@@ -114,21 +131,30 @@ const MAX_PASS_REPEATS: usize = 12;
 /// forth until one full run lies beyond the spill (`ramp_m` each side).
 fn tour_over(reach: &Reach, passes: &[Pass], start: Point2<f64>, ramp_m: f64) -> Vec<Point2<f64>> {
     let mut tour = vec![start];
+    // Whether the move into pass i is lifted: no low way there, or the
+    // pass before is a probe (whose descent spills onward).
     let lifted_before: Vec<bool> = passes
         .iter()
         .enumerate()
         .map(|(i, p)| {
             let from = if i == 0 { start } else { passes[i - 1].to };
-            low_route(reach, &from, &p.from).is_none()
+            (i > 0 && passes[i - 1].probe.is_some()) || low_route(reach, &from, &p.from).is_none()
         })
         .collect();
     for (i, p) in passes.iter().enumerate() {
-        let lifted_in = lifted_before[i];
-        let lifted_out = lifted_before.get(i + 1).copied().unwrap_or(false);
         let at = *tour.last().expect("tour starts at the lanes' end");
         if let Some(route) = low_route(reach, &at, &p.from) {
             tour.extend(route);
         }
+        if let Some(top) = p.probe {
+            tour.push(p.from);
+            tour.push(top);
+            tour.push(p.from);
+            continue;
+        }
+        let lifted_in = lifted_before[i];
+        let lifted_out = lifted_before.get(i + 1).copied().unwrap_or(false)
+            || passes.get(i + 1).is_some_and(|n| n.probe.is_some());
         let spill = ramp_m * (u8::from(lifted_in) + u8::from(lifted_out)) as f64;
         if spill == 0.0 {
             tour.push(p.from);
@@ -207,12 +233,12 @@ pub(crate) fn plan_search_path(
                 &path,
                 &mut predicted,
             );
-            let targets = target_columns(ctx, &reach, &predicted);
-            if targets.is_empty() {
+            let (targets, probes) = targets(ctx, &reach, &predicted);
+            if targets.is_empty() && probes.is_empty() {
                 break;
             }
             let here = *poly.last().expect("lanes are not empty");
-            let passes = plan_passes(&reach, &targets, lane_ys, &here);
+            let passes = plan_passes(&reach, &targets, probes, lane_ys, &here);
             if passes.is_empty() {
                 break;
             }

@@ -342,7 +342,7 @@ const SCATTER: [([f64; 2], [f64; 2], f64); 6] = [
 ];
 
 #[test]
-fn a_search_among_two_to_six_non_targets_covers_nearly_all_it_can_reach() {
+fn a_search_among_two_to_six_non_targets_covers_at_least_99_percent() {
     let c = cfg();
     for n in 2..=6 {
         let mut m = map();
@@ -362,12 +362,16 @@ fn a_search_among_two_to_six_non_targets_covers_nearly_all_it_can_reach() {
             coverage.fraction(),
             coverage.fraction_of_all()
         );
-        // Measured with the defaults: 2 boxes 1.0000, 3 0.9975, 4 0.9909,
-        // 5 0.9905, 6 0.9897 (see the README). What is left are voxels
-        // only reachable from a lifted hand, under lanes that fly higher
-        // for a taller neighbour.
-        let floor = if n <= 5 { 0.99 } else { 0.985 };
-        assert!(coverage.fraction() >= floor, "{n} boxes: {coverage:?}");
+        // Measured with the defaults: 2 to 5 boxes 1.0000 of the
+        // reachable, 6 boxes 0.9976 (see the README).
+        assert!(coverage.fraction() >= 0.99, "{n} boxes: {coverage:?}");
+        if n <= 5 {
+            assert!(
+                matches!(s.status(&m), SearchStatus::Done { .. }),
+                "{n} boxes: {:?}",
+                s.status(&m)
+            );
+        }
         // The search ends with a verdict and the coverage it reached.
         match s.status(&m) {
             SearchStatus::Done { coverage: got } | SearchStatus::Exhausted { coverage: got } => {
