@@ -34,9 +34,11 @@ pub enum SearchStatus {
         coverage: Coverage,
     },
     /// The path, gap passes included, is finished but coverage stayed below
-    /// `coverage_done_fraction` (the map differs from what the path
-    /// predicted, e.g. after a push; [`ArmSearch::replan_with_map`] plans
-    /// passes over what is still unknown).
+    /// `coverage_done_fraction`: reachable voxels that `gap_pass_rounds`
+    /// rounds of passes and probes did not get, or a map that differs from
+    /// what the path predicted (e.g. after a push;
+    /// [`ArmSearch::replan_with_map`] plans passes over what is still
+    /// unknown).
     Exhausted {
         /// Coverage reached.
         coverage: Coverage,
