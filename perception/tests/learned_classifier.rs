@@ -250,4 +250,11 @@ fn a_missing_modality_is_allowed_and_masked_out() {
     assert_eq!(la, lb);
     let full = model.logits(&[&set[0].window]).unwrap();
     assert_ne!(la, full);
+    // No point cloud and no active point (e.g. a wrist-only window): the
+    // token is masked and the output is still a distribution.
+    let mut c = set[0].window.clone();
+    c.availability = Availability::from_subset("M2345").unwrap();
+    c.hand_mask = [false; CELLS];
+    let (o, w) = model.logits(&[&c]).unwrap().remove(0);
+    assert!(o.iter().chain(&w).all(|v| v.is_finite()));
 }
