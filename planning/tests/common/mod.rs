@@ -2,7 +2,8 @@
 #![allow(dead_code)]
 
 use handsight_planning::{
-    HandSweep, PathPoint, PlanningConfig, ProximityRay, TactileFrame, VoxelMap,
+    ArmSearch, HandSweep, ObjectLabel, PathPoint, PlanningConfig, ProximityRay, TactileFrame,
+    VoxelMap,
 };
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
@@ -71,4 +72,49 @@ pub fn crossing_length(
         }
     }
     ((t1 - t0).max(0.0)) * d.norm()
+}
+
+/// Touches a box's four sides (7 x 7 contacts each) and labels it.
+pub fn label_box(m: &mut VoxelMap, centre: [f64; 2], half: [f64; 2], height: f64, target: bool) {
+    let mut pts = Vec::new();
+    for i in 0..=6 {
+        for k in 0..=6 {
+            let u = -1.0 + i as f64 / 3.0;
+            let z = height * k as f64 / 6.0;
+            pts.push(Point3::new(centre[0] + u * half[0], centre[1] - half[1], z));
+            pts.push(Point3::new(centre[0] + u * half[0], centre[1] + half[1], z));
+            pts.push(Point3::new(centre[0] - half[0], centre[1] + u * half[1], z));
+            pts.push(Point3::new(centre[0] + half[0], centre[1] + u * half[1], z));
+        }
+    }
+    m.integrate(&[TactileFrame {
+        contacts: pts,
+        ..Default::default()
+    }])
+    .unwrap();
+    m.label_object(
+        &Point3::new(centre[0] - half[0], centre[1], height / 2.0),
+        ObjectLabel {
+            class: "box".into(),
+            confidence: 0.95,
+            is_target: target,
+        },
+    )
+    .unwrap();
+}
+
+/// Drives a search to its end, integrating the hand's sweep.
+pub fn run(search: &mut ArmSearch, m: &mut VoxelMap, from: Option<Point3<f64>>) -> usize {
+    let q = search.hand_rotation();
+    let mut last = from;
+    let mut steps = 0;
+    while let Some(p) = search.next_pose() {
+        let here = Point3::from(p.translation.vector);
+        let prev = last.unwrap_or(here);
+        m.integrate(&[sweep_frame(&prev, &here, &q)]).unwrap();
+        last = Some(here);
+        search.advance();
+        steps += 1;
+    }
+    steps
 }
