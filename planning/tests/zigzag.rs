@@ -6,7 +6,7 @@ mod common;
 use common::{cfg, execute, label_box, map, pose, run, sweep_frame};
 use handsight_planning::{
     lane_layout, plan_zigzag, Arm, ArmSearch, BimanualSearch, BimanualStatus, CollisionRegion,
-    ObjectLabel, PathPoint, SearchStatus, TactileFrame, VoxelMap,
+    PathPoint, SearchStatus, VoxelMap,
 };
 use nalgebra::{Point3, UnitQuaternion};
 
