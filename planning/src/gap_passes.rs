@@ -24,6 +24,8 @@ pub(crate) struct Pass {
     /// For a probe: the lifted hand centre it visits from `from` (= `to`)
     /// and returns from, for voxels only a raised hand can hold.
     pub probe: Option<Point2<f64>>,
+    /// For a probe entered by two axis moves: the corner between them.
+    pub via: Option<Point2<f64>>,
 }
 
 impl Pass {
@@ -53,6 +55,7 @@ impl Pass {
             to: Point2::new(to, y),
             stretch: self.stretch,
             probe: self.probe,
+            via: self.via,
         }
     }
 }
@@ -169,6 +172,7 @@ pub(crate) fn plan_passes(
                     to: Point2::new(b, *y),
                     stretch,
                     probe: None,
+                    via: None,
                 }),
         );
     }
@@ -199,6 +203,7 @@ fn order_nearest_first(mut passes: Vec<Pass>, start: &Point2<f64>) -> Vec<Pass> 
                 to: p.from,
                 stretch: p.stretch,
                 probe: p.probe,
+                via: p.via,
             }
         } else {
             p

@@ -158,32 +158,62 @@ impl Reach {
         best
     }
 
-    /// A point clear of every zone reached from `at` by one move along x
-    /// or y inside the bounds that crosses no zone needing more than
-    /// `height_m`: where a probe at `at` is entered from and left to.
-    pub fn approach(&self, at: &Point2<f64>, height_m: f64) -> Option<Point2<f64>> {
-        let nudge = 1e-6;
-        let mut candidates = Vec::new();
-        for z in &self.zones {
-            candidates.push(Point2::new(z.lo.x - nudge, at.y));
-            candidates.push(Point2::new(z.hi.x + nudge, at.y));
-            candidates.push(Point2::new(at.x, z.lo.y - nudge));
-            candidates.push(Point2::new(at.x, z.hi.y + nudge));
-        }
-        candidates
+    /// Where a probe at `at` (hand centre height `height_m`) is entered
+    /// from and left to: a point clear of every zone, reached from `at` by
+    /// one move along x or y, or by two (the corner is returned too), inside
+    /// the bounds and crossing no zone that needs more than `height_m`. The
+    /// shortest such way; `None` if there is none.
+    pub fn approach(
+        &self,
+        at: &Point2<f64>,
+        height_m: f64,
+    ) -> Option<(Point2<f64>, Option<Point2<f64>>)> {
+        let low_enough = |a: &Point2<f64>, b: &Point2<f64>| {
+            self.zones.iter().all(|z| {
+                z.clear_z_m <= height_m + 1e-12
+                    || crate::lift_profile::segment_in_rect(a, b, &z.lo, &z.hi).is_none_or(
+                        |(t0, t1)| !z.strictly_contains(&(a + (b - a) * ((t0 + t1) / 2.0))),
+                    )
+            })
+        };
+        let clear = |p: &Point2<f64>| self.zones.iter().all(|z| !z.strictly_contains(p));
+        let axis_points = |from: &Point2<f64>| {
+            let nudge = 1e-6;
+            let mut out = vec![
+                Point2::new(self.bounds.lo.x, from.y),
+                Point2::new(self.bounds.hi.x, from.y),
+                Point2::new(from.x, self.bounds.lo.y),
+                Point2::new(from.x, self.bounds.hi.y),
+            ];
+            for z in &self.zones {
+                out.push(Point2::new(z.lo.x - nudge, from.y));
+                out.push(Point2::new(z.hi.x + nudge, from.y));
+                out.push(Point2::new(from.x, z.lo.y - nudge));
+                out.push(Point2::new(from.x, z.hi.y + nudge));
+            }
+            out.retain(|p| self.bounds.contains(p));
+            out
+        };
+        let one_leg = axis_points(at)
             .into_iter()
-            .filter(|p| {
-                self.bounds.contains(p) && self.zones.iter().all(|z| !z.strictly_contains(p))
-            })
-            .filter(|p| {
-                self.zones.iter().all(|z| {
-                    z.clear_z_m <= height_m + 1e-12
-                        || crate::lift_profile::segment_in_rect(at, p, &z.lo, &z.hi).is_none_or(
-                            |(t0, t1)| !z.strictly_contains(&(at + (p - at) * ((t0 + t1) / 2.0))),
-                        )
-                })
-            })
-            .min_by(|a, b| (a - at).norm().total_cmp(&(b - at).norm()))
+            .filter(|p| clear(p) && low_enough(at, p))
+            .min_by(|a, b| (a - at).norm().total_cmp(&(b - at).norm()));
+        if let Some(p) = one_leg {
+            return Some((p, None));
+        }
+        let mut best: Option<(f64, Point2<f64>, Point2<f64>)> = None;
+        for q in axis_points(at) {
+            if self.height_at(&q) > height_m + 1e-12 || !low_enough(at, &q) {
+                continue;
+            }
+            for p in axis_points(&q) {
+                let len = (q - at).norm() + (p - q).norm();
+                if clear(&p) && low_enough(&q, &p) && best.is_none_or(|b| len < b.0) {
+                    best = Some((len, p, q));
+                }
+            }
+        }
+        best.map(|(_, p, q)| (p, Some(q)))
     }
 
     /// Whether the voxel centred at `v` is reachable, given its column's

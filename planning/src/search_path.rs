@@ -90,12 +90,13 @@ fn targets(ctx: &PathContext, reach: &Reach, known: &[bool]) -> (Vec<Point2<f64>
                         .iter()
                         .any(|p| p.probe.is_some_and(|q| (q - at).norm() < 1e-9))
                 {
-                    if let Some(from) = reach.approach(&at, h) {
+                    if let Some((from, via)) = reach.approach(&at, h) {
                         probes.push(Pass {
                             from,
                             to: from,
                             stretch: (from.x, from.x),
                             probe: Some(at),
+                            via,
                         });
                     }
                 }
@@ -148,7 +149,9 @@ fn tour_over(reach: &Reach, passes: &[Pass], start: Point2<f64>, ramp_m: f64) ->
         }
         if let Some(top) = p.probe {
             tour.push(p.from);
+            tour.extend(p.via);
             tour.push(top);
+            tour.extend(p.via);
             tour.push(p.from);
             continue;
         }

@@ -318,16 +318,14 @@ fn a_search_among_two_to_six_non_targets_covers_at_least_99_percent() {
             coverage.fraction(),
             coverage.fraction_of_all()
         );
-        // Measured with the defaults: 2 to 5 boxes 1.0000 of the
-        // reachable, 6 boxes 0.9976 (see the README).
+        // Measured with the defaults: 1.0000 of the reachable for 2 to 6
+        // boxes (see the README).
         assert!(coverage.fraction() >= 0.99, "{n} boxes: {coverage:?}");
-        if n <= 5 {
-            assert!(
-                matches!(s.status(&m), SearchStatus::Done { .. }),
-                "{n} boxes: {:?}",
-                s.status(&m)
-            );
-        }
+        assert!(
+            matches!(s.status(&m), SearchStatus::Done { .. }),
+            "{n} boxes: {:?}",
+            s.status(&m)
+        );
         // The search ends with a verdict and the coverage it reached.
         match s.status(&m) {
             SearchStatus::Done { coverage: got } | SearchStatus::Exhausted { coverage: got } => {
