@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod error;
+pub mod mission;
 pub mod tree;
 
 pub use error::Error;
