@@ -8,6 +8,7 @@
 
 mod cycle;
 mod report;
+mod runtime_config;
 mod spec;
 
 pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, MissionPhase};
@@ -15,4 +16,5 @@ pub use report::{
     ClassName, ContactReport, GroundTruthScore, Identification, LabelConfidence, MissionOutcome,
     MissionReport, PerArm, PushReport,
 };
+pub use runtime_config::RuntimeConfig;
 pub use spec::{MissionSpec, SafetyLimits};

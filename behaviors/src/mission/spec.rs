@@ -7,6 +7,8 @@ use handsight_perception::{FusionRule, Label, PerceptionConfig};
 use handsight_planning::PlanningConfig;
 use serde::{Deserialize, Serialize};
 
+use super::RuntimeConfig;
+
 /// Everything the runtime needs, already read and validated by the caller
 /// (the command line reads `MISSION.toml` into this).
 #[derive(Clone, Debug)]
@@ -31,6 +33,8 @@ pub struct MissionSpec {
     pub control: ControlConfig,
     /// Representation, contact, windowing and fusion parameters.
     pub perception: PerceptionConfig,
+    /// Task-layer thresholds and rates.
+    pub runtime: RuntimeConfig,
     /// The run's seed (recorded in the report).
     pub seed: u64,
 }
