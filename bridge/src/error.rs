@@ -57,6 +57,47 @@ pub enum BridgeError {
         /// Why it was refused.
         reason: String,
     },
+    /// A recorded message decoded but does not make a valid robot value
+    /// (wrong array length, a bad quaternion, a negative time...).
+    #[error("{topic} at {time_ns} ns: {field}: {reason}")]
+    BadRecordedValue {
+        /// The topic.
+        topic: String,
+        /// The message's log time, ns.
+        time_ns: u64,
+        /// The field, e.g. `forces_n`.
+        field: String,
+        /// What is wrong and what was allowed.
+        reason: String,
+    },
+    /// A value to record cannot be represented (a negative or non-finite
+    /// time, a robot value that fails its own validation).
+    #[error("cannot record {what}: {reason}")]
+    Unrecordable {
+        /// What was being recorded, e.g. `observation.time_s`.
+        what: String,
+        /// Why, with the allowed range.
+        reason: String,
+    },
+    /// A ROS 2 bridge setting is outside its allowed range.
+    #[error("ros2 config: {field} is {value}, allowed {allowed}")]
+    Ros2Config {
+        /// The field, e.g. `ros2.watchdog.wrench_max_age_ms`.
+        field: String,
+        /// The value found.
+        value: String,
+        /// What is allowed.
+        allowed: &'static str,
+    },
+    /// The DDS middleware refused to set something up (participant, node,
+    /// topic, reader, writer), or a sensor stream never started.
+    #[error("ros2: {what}: {reason}")]
+    Ros2 {
+        /// What was being set up, e.g. `subscription to /left/wrench`.
+        what: String,
+        /// What the middleware said.
+        reason: String,
+    },
     /// A message on a topic had a type other than the one asked for.
     #[error("topic {topic} carries {found}, not {expected}")]
     WrongType {

@@ -7,7 +7,7 @@ use std::fmt;
 use handsight_bridge::mcap::msgs::builtin_interfaces::{Duration, Time};
 use handsight_bridge::mcap::msgs::geometry_msgs::*;
 use handsight_bridge::mcap::msgs::handsight_msgs::*;
-use handsight_bridge::mcap::msgs::sensor_msgs::{PointCloud2, PointField};
+use handsight_bridge::mcap::msgs::sensor_msgs::{JointState, PointCloud2, PointField};
 use handsight_bridge::mcap::msgs::std_msgs::{ColorRGBA, Header};
 use handsight_bridge::mcap::msgs::tf2_msgs::TFMessage;
 use handsight_bridge::mcap::msgs::visualization_msgs::{Marker, MarkerArray};
@@ -70,6 +70,7 @@ fn every_struct_follows_its_msg_field_order() {
     check::<Quaternion>();
     check::<Pose>();
     check::<PoseStamped>();
+    check::<PoseArray>();
     check::<Wrench>();
     check::<WrenchStamped>();
     check::<Twist>();
@@ -79,6 +80,7 @@ fn every_struct_follows_its_msg_field_order() {
     check::<TFMessage>();
     check::<PointField>();
     check::<PointCloud2>();
+    check::<JointState>();
     check::<Marker>();
     check::<MarkerArray>();
     check::<SkinFrame>();

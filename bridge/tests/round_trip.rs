@@ -216,6 +216,14 @@ fn every_message_type_round_trips() {
         decision: "stable".into(),
         confidence: 0.7,
         window_count: 12,
+        contact_id: 3,
+        push_index: 2,
+        stage: "single_hand".into(),
+        hands: vec!["left".into()],
+        start: Time::from_nanos(1_000_000_000),
+        end: Time::from_nanos(3_000_000_001),
+        combined_decision: "stable".into(),
+        combined_confidence: 0.75,
     });
     round_trip(TreeTransition {
         header: header(10),

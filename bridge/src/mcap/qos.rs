@@ -66,6 +66,15 @@ impl QosProfile {
         durability: Durability::Volatile,
     };
 
+    /// Data that changes rarely and that a late subscriber needs (the skin
+    /// cell frames): keep last 1, reliable, transient local (latched).
+    pub const LATCHED: Self = Self {
+        history: History::KeepLast,
+        depth: 1,
+        reliability: Reliability::Reliable,
+        durability: Durability::TransientLocal,
+    };
+
     /// The `offered_qos_profiles` YAML for this profile alone, as rosbag2
     /// (Humble) writes it: a list of one mapping; the unset deadline,
     /// lifespan and lease duration are "infinite" (`2147483647 s`,

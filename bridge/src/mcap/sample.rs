@@ -300,6 +300,7 @@ impl SampleMission {
                     },
                     confidence: if p > 0.8 { p } else { 0.0 },
                     window_count: (cycle / 10) as u32,
+                    ..Default::default()
                 },
             )?;
             written += 1;

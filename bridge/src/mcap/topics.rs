@@ -7,10 +7,14 @@
 //! | `/tf` | `tf2_msgs/msg/TFMessage` (world -> each hand) | control |
 //! | `/{left,right}/wrench` | `geometry_msgs/msg/WrenchStamped` (wrist F/T) | control |
 //! | `/{left,right}/ee_pose` | `geometry_msgs/msg/PoseStamped` | control |
+//! | `/{left,right}/velocity` | `geometry_msgs/msg/TwistStamped` (measured) | control |
 //! | `/{left,right}/cmd_twist` | `geometry_msgs/msg/TwistStamped` | control |
+//! | `/{left,right}/cmd_pose` | `geometry_msgs/msg/PoseStamped` (pose targets) | when commanded |
+//! | `/{left,right}/skin/cell_poses` | `geometry_msgs/msg/PoseArray` (cell frames in the hand) | on change |
 //! | `/{left,right}/skin/raw` | `handsight_msgs/msg/SkinFrame` | control |
 //! | `/{left,right}/skin/cloud` | `sensor_msgs/msg/PointCloud2` (x, y, z, r, g, b) | control |
 //! | `/{left,right}/virtual_wrench` | `geometry_msgs/msg/WrenchStamped` | control |
+//! | `/gripper/state`, `/gripper/command` | `sensor_msgs/msg/JointState` | control, when present |
 //! | `/map/voxels` | `visualization_msgs/msg/MarkerArray` | 1 Hz |
 //! | `/perception/beliefs` | `handsight_msgs/msg/ClassifierBelief` | when updated |
 //! | `/tree/transitions` | `handsight_msgs/msg/TreeTransition` | on change |
@@ -48,6 +52,16 @@ pub const WRENCH: &str = "wrench";
 pub const EE_POSE: &str = "ee_pose";
 /// Per-hand topic leaves: commanded twist.
 pub const CMD_TWIST: &str = "cmd_twist";
+/// Per-hand topic leaves: measured hand twist.
+pub const VELOCITY: &str = "velocity";
+/// Per-hand topic leaves: commanded pose target.
+pub const CMD_POSE: &str = "cmd_pose";
+/// Per-hand topic leaves: the skin cell frames in the hand frame.
+pub const SKIN_CELL_POSES: &str = "skin/cell_poses";
+/// The gripper's measured width and force.
+pub const GRIPPER_STATE: &str = "/gripper/state";
+/// The gripper's commanded width.
+pub const GRIPPER_COMMAND: &str = "/gripper/command";
 /// Per-hand topic leaves: raw skin frame.
 pub const SKIN_RAW: &str = "skin/raw";
 /// Per-hand topic leaves: tactile point cloud.
@@ -61,3 +75,5 @@ pub const SENSOR_QOS: QosProfile = QosProfile::SENSOR_DATA;
 pub const COMMAND_QOS: QosProfile = QosProfile::DEFAULT;
 /// The QoS for events that must all arrive (transitions, beliefs, outcome).
 pub const EVENT_QOS: QosProfile = QosProfile::EVENTS;
+/// The QoS for rarely changing state a late subscriber needs.
+pub const LATCHED_QOS: QosProfile = QosProfile::LATCHED;

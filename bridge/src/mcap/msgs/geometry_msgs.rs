@@ -70,6 +70,16 @@ pub struct PoseStamped {
     pub pose: Pose,
 }
 
+/// `geometry_msgs/msg/PoseArray`: several poses in one frame at one time
+/// (a hand's skin cell frames).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct PoseArray {
+    /// Time and frame.
+    pub header: Header,
+    /// The poses.
+    pub poses: Vec<Pose>,
+}
+
 /// `geometry_msgs/msg/Wrench`: force and torque.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct Wrench {
@@ -132,6 +142,7 @@ ros_message!(Point, "geometry_msgs", "Point", []);
 ros_message!(Quaternion, "geometry_msgs", "Quaternion", []);
 ros_message!(Pose, "geometry_msgs", "Pose", [Point, Quaternion]);
 ros_message!(PoseStamped, "geometry_msgs", "PoseStamped", [Header, Pose]);
+ros_message!(PoseArray, "geometry_msgs", "PoseArray", [Header, Pose]);
 ros_message!(Wrench, "geometry_msgs", "Wrench", [Vector3]);
 ros_message!(
     WrenchStamped,

@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::builtin_interfaces::Time;
 use super::std_msgs::Header;
 
 /// `handsight_msgs/msg/SkinFrame`: one hand's raw skin readings for one
@@ -42,6 +43,23 @@ pub struct ClassifierBelief {
     pub confidence: f32,
     /// Windows that contributed.
     pub window_count: u32,
+    /// The contact (object candidate) the belief is about.
+    pub contact_id: u32,
+    /// Push number at the contact, from 1; 0 for the verification grasp.
+    pub push_index: u32,
+    /// `single_hand` or `verification` (empty when not a push belief).
+    pub stage: String,
+    /// The hands whose frames were classified (`left`, `right`).
+    pub hands: Vec<String>,
+    /// Stamp of the first classified frame.
+    pub start: Time,
+    /// Stamp of the last classified frame.
+    pub end: Time,
+    /// The contact's combined belief under the evidence policy (empty when
+    /// there is none).
+    pub combined_decision: String,
+    /// Probability of `combined_decision`, 0 when there is none.
+    pub combined_confidence: f32,
 }
 
 /// `handsight_msgs/msg/TreeTransition`: a behaviour-tree node changing
@@ -118,7 +136,7 @@ ros_message!(
     ClassifierBelief,
     "handsight_msgs",
     "ClassifierBelief",
-    [Header]
+    [Header, Time]
 );
 ros_message!(TreeTransition, "handsight_msgs", "TreeTransition", [Header]);
 ros_message!(MissionOutcome, "handsight_msgs", "MissionOutcome", [Header]);

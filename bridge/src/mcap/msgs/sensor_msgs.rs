@@ -1,4 +1,4 @@
-//! `sensor_msgs`: point clouds.
+//! `sensor_msgs`: point clouds and joint states.
 
 use serde::{Deserialize, Serialize};
 
@@ -61,6 +61,22 @@ pub struct PointCloud2 {
     pub is_dense: bool,
 }
 
+/// `sensor_msgs/msg/JointState`: positions, velocities and efforts of
+/// named joints (the gripper's opening and force).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct JointState {
+    /// Time and frame.
+    pub header: Header,
+    /// Joint names.
+    pub name: Vec<String>,
+    /// Positions, m or rad; empty or one per name.
+    pub position: Vec<f64>,
+    /// Velocities, m/s or rad/s; empty or one per name.
+    pub velocity: Vec<f64>,
+    /// Efforts, N or N m; empty or one per name.
+    pub effort: Vec<f64>,
+}
+
 /// Bytes per point of a [`tactile_cloud`]: x, y, z as `float32` at 0, 4, 8,
 /// then r, g, b as `uint8` at 12, 13, 14 and one byte of padding.
 pub const TACTILE_POINT_STEP: u32 = 16;
@@ -113,6 +129,7 @@ pub fn tactile_cloud(header: Header, points: &[ColoredPoint]) -> PointCloud2 {
 }
 
 ros_message!(PointField, "sensor_msgs", "PointField", []);
+ros_message!(JointState, "sensor_msgs", "JointState", [Header]);
 ros_message!(
     PointCloud2,
     "sensor_msgs",

@@ -1,4 +1,4 @@
-//! `std_msgs`: the header and a colour.
+//! `std_msgs`: the header, a colour and a plain number.
 
 use serde::{Deserialize, Serialize};
 
@@ -36,5 +36,13 @@ pub struct ColorRGBA {
     pub a: f32,
 }
 
+/// `std_msgs/msg/Float64`: one number (the gripper width command, m).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Float64 {
+    /// The value.
+    pub data: f64,
+}
+
 ros_message!(Header, "std_msgs", "Header", [Time]);
+ros_message!(Float64, "std_msgs", "Float64", []);
 ros_message!(ColorRGBA, "std_msgs", "ColorRGBA", []);
