@@ -36,6 +36,20 @@ pub enum RobotError {
         /// The allowed range, e.g. `(0, 0.1] s`.
         range: &'static str,
     },
+    /// A sensor stream went quiet: its newest sample is older than its
+    /// allowed age (or none ever came), so nothing may act on it; the
+    /// caller must bring the robot to a safe stop.
+    #[error(
+        "sensor `{what}` is stale: newest sample {age_ms:.0} ms old, allowed {max_age_ms:.0} ms"
+    )]
+    Stale {
+        /// Which stream, e.g. the topic `/left/wrench`.
+        what: String,
+        /// Age of its newest sample, ms (infinite when none arrived).
+        age_ms: f64,
+        /// The allowed age, ms.
+        max_age_ms: f64,
+    },
     /// The backend failed (simulation blew up, connection lost, ...).
     #[error("robot backend `{backend}`: {message}")]
     Backend {
