@@ -8,6 +8,17 @@ mod forces;
 mod replay_command;
 mod sim_command;
 mod tree_command;
+// Mission run and campaign (until `Mission` lands they are not wired).
+#[allow(dead_code, unused_imports)]
+mod campaign;
+#[allow(dead_code, unused_imports)]
+mod mission_file;
+#[allow(dead_code, unused_imports)]
+mod status_line;
+#[allow(dead_code, unused_imports)]
+mod summary_svg;
+#[allow(dead_code, unused_imports)]
+mod truth_source;
 
 /// handsight: robot task-level control with behaviour trees.
 #[derive(Parser)]

@@ -1,0 +1,774 @@
+//! `MISSION.toml`: what `handsight run` and `handsight campaign` are given.
+//!
+//! ```toml
+//! name = "retrieve_demo"                 # optional, default: the file stem
+//! tree = "../trees/retrieve.xml"         # BehaviorTree.CPP v4 XML
+//! tree_id = "Retrieve"                   # optional, default main_tree_to_execute
+//! seed = 1                               # one seed, one run
+//! output_dir = "../../runs/demo"         # optional, default runs/<name>
+//! evidence_policy = "max_confidence"     # or "fused"
+//!
+//! [target]
+//! object = "tomato_soup_can"             # a name from configs/objects.toml
+//! weight = "light"                       # one of that object's weight classes
+//!
+//! [scene]                                # exactly one of `file` and `random`
+//! file = "../scenes/retrieval_demo.toml"
+//! # random = { objects = 4, target = "present", seed = 9 }
+//!
+//! [classifier]                           # default: kind = "learned"
+//! kind = "learned"
+//! model = "../../models/classifier"      # default models/classifier
+//! # kind = "calibrated" with [classifier.single_hand] and
+//! # [classifier.verification] error models (perception's CalibratedConfig)
+//!
+//! [limits]                               # SafetyLimits
+//! [runtime]                              # RuntimeConfig
+//! [configs]                              # planning, control, perception, sim, catalogue
+//! [campaign]                             # objects = [2, 6], target_absent_share = 0.25
+//! [ros2]                                 # the ROS 2 robot's table (--robot ros2)
+//! ```
+//!
+//! Paths written in the file resolve against the file's directory; the
+//! defaults (`configs/*.toml`, `models/classifier`, `runs/<name>`) against
+//! the working directory, the project root.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{anyhow, bail, Context};
+use handsight_behaviors::mission::{MissionSpec, RuntimeConfig, SafetyLimits};
+use handsight_control::ControlConfig;
+use handsight_perception::{
+    CalibratedConfig, ClassifierKind, FusionRule, Label, PerceptionConfig, WeightClass,
+    NEGATIVE_OBJECT, OBJECT_CLASSES,
+};
+use handsight_planning::PlanningConfig;
+use handsight_sim::{Catalogue, Noise, Placement, Scene, SimConfig};
+use serde::Deserialize;
+use toml::Spanned;
+
+/// Seed stream of the random scene's target placement (the sim's scatter
+/// uses its own).
+const TARGET_PLACEMENT_STREAM: u64 = 101;
+/// Tries to place the target in a random scene.
+const TARGET_PLACEMENT_ATTEMPTS: usize = 500;
+/// Objects a random scene may hold (issue 8: 2 to 6).
+const RANDOM_OBJECTS: std::ops::RangeInclusive<usize> = 2..=6;
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MissionFile {
+    name: Option<String>,
+    tree: PathBuf,
+    tree_id: Option<String>,
+    seed: u64,
+    output_dir: Option<PathBuf>,
+    #[serde(default = "max_confidence")]
+    evidence_policy: FusionRule,
+    target: TargetEntry,
+    scene: SceneEntry,
+    #[serde(default)]
+    classifier: ClassifierEntry,
+    #[serde(default)]
+    limits: SafetyLimits,
+    #[serde(default)]
+    runtime: RuntimeConfig,
+    #[serde(default)]
+    configs: ConfigPaths,
+    #[serde(default)]
+    campaign: CampaignSettings,
+    ros2: Option<toml::Table>,
+}
+
+fn max_confidence() -> FusionRule {
+    FusionRule::MaxConfidence
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct TargetEntry {
+    object: Spanned<String>,
+    weight: Spanned<String>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneEntry {
+    file: Option<PathBuf>,
+    random: Option<RandomScene>,
+}
+
+/// A seeded random scatter with the target present or absent.
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RandomScene {
+    /// Objects in the scene, 2 to 6 (the target counts when present).
+    pub objects: usize,
+    /// Whether the target is in the scene.
+    pub target: TargetPresence,
+    /// The scatter's seed; default the mission's seed.
+    pub seed: Option<u64>,
+}
+
+/// Whether a random scene holds the target.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TargetPresence {
+    /// One object is the target (object and weight).
+    Present,
+    /// No object has the target's object class.
+    Absent,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ClassifierEntry {
+    kind: Option<ClassifierKind>,
+    model: Option<PathBuf>,
+    single_hand: Option<CalibratedConfig>,
+    verification: Option<CalibratedConfig>,
+}
+
+#[derive(Debug, Default, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ConfigPaths {
+    planning: Option<PathBuf>,
+    control: Option<PathBuf>,
+    perception: Option<PathBuf>,
+    sim: Option<PathBuf>,
+    catalogue: Option<PathBuf>,
+}
+
+/// How `handsight campaign` draws its scenes (the `[campaign]` table).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CampaignSettings {
+    /// Fewest and most objects per scene, within 2..=6.
+    pub objects: [usize; 2],
+    /// Share of scenes without the target, [0, 1].
+    pub target_absent_share: f64,
+}
+
+impl Default for CampaignSettings {
+    fn default() -> Self {
+        Self {
+            objects: [2, 6],
+            target_absent_share: 0.25,
+        }
+    }
+}
+
+/// Where the scene comes from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SceneChoice {
+    /// A scene file (sim/src/scene.rs format).
+    File(PathBuf),
+    /// A seeded random scatter.
+    Random(RandomScene),
+}
+
+/// Which classifier, with what it needs.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ClassifierChoice {
+    /// The trained network saved in this folder.
+    Learned {
+        /// The model folder.
+        model_dir: PathBuf,
+    },
+    /// The ground-truth sampler (simulation only).
+    Calibrated {
+        /// Error model of single-hand pushes.
+        single_hand: CalibratedConfig,
+        /// Error model of bimanual verification.
+        verification: CalibratedConfig,
+    },
+}
+
+impl ClassifierChoice {
+    /// The name used in reports: `learned:<model dir>` or `calibrated`.
+    pub fn report_name(&self) -> String {
+        match self {
+            ClassifierChoice::Learned { model_dir } => format!("learned:{}", model_dir.display()),
+            ClassifierChoice::Calibrated { .. } => "calibrated".to_string(),
+        }
+    }
+}
+
+/// A read, checked mission file.
+#[derive(Clone, Debug)]
+pub struct LoadedMission {
+    /// The file.
+    pub path: PathBuf,
+    /// Its text (recorded beside the run).
+    pub text: String,
+    /// What the runtime is given.
+    pub spec: MissionSpec,
+    /// The object catalogue (class order = classifier order).
+    pub catalogue: Catalogue,
+    /// The simulator's parameters, seeded with the mission seed.
+    pub sim: SimConfig,
+    /// The scene.
+    pub scene: SceneChoice,
+    /// The classifier.
+    pub classifier: ClassifierChoice,
+    /// The run directory.
+    pub output_dir: PathBuf,
+    /// Campaign scene drawing.
+    pub campaign: CampaignSettings,
+    /// The `[ros2]` table, for the ROS 2 robot.
+    pub ros2: Option<toml::Table>,
+}
+
+/// 1-based line of byte `offset` in `text`.
+fn line_of(text: &str, offset: usize) -> usize {
+    text[..offset.min(text.len())].matches('\n').count() + 1
+}
+
+/// Parses a weight class name.
+pub fn weight_from_name(name: &str) -> Option<WeightClass> {
+    WeightClass::ALL.into_iter().find(|w| w.name() == name)
+}
+
+/// The perception weight class of a simulator weight class.
+pub fn weight_of_sim(w: handsight_sim::WeightClass) -> WeightClass {
+    match w {
+        handsight_sim::WeightClass::Light => WeightClass::Light,
+        handsight_sim::WeightClass::Medium => WeightClass::Medium,
+        handsight_sim::WeightClass::Heavy => WeightClass::Heavy,
+    }
+}
+
+impl LoadedMission {
+    /// Reads and checks a mission file and every file it names.
+    pub fn load(path: &Path) -> anyhow::Result<Self> {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("reading mission file {}", path.display()))?;
+        Self::parse(&text, path)
+    }
+
+    /// Parses and checks mission text; `path` names it and anchors its
+    /// relative paths.
+    pub fn parse(text: &str, path: &Path) -> anyhow::Result<Self> {
+        let p = path.display();
+        let file: MissionFile =
+            toml::from_str(text).map_err(|e| anyhow!("{p}: {}", e.to_string().trim_end()))?;
+        let base = path.parent().unwrap_or(Path::new(".")).to_path_buf();
+        let given = |q: &Path| {
+            if q.is_absolute() {
+                q.to_path_buf()
+            } else {
+                base.join(q)
+            }
+        };
+        let or_default = |q: &Option<PathBuf>, default: &str| match q {
+            Some(q) => given(q),
+            None => PathBuf::from(default),
+        };
+        let name = match &file.name {
+            Some(n) if n.trim().is_empty() => bail!("{p}: name is empty: give a name or omit it"),
+            Some(n) => n.clone(),
+            None => path
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "mission".to_string()),
+        };
+
+        let catalogue_path = or_default(&file.configs.catalogue, "configs/objects.toml");
+        let catalogue = Catalogue::load(&catalogue_path)
+            .with_context(|| format!("{p}: configs.catalogue = {}", catalogue_path.display()))?;
+        if catalogue.object.len() != OBJECT_CLASSES
+            || catalogue.object[NEGATIVE_OBJECT].name != "negative"
+        {
+            bail!(
+                "{p}: configs.catalogue = {}: has {} classes, the classifier needs {OBJECT_CLASSES} \
+                 with `negative` last",
+                catalogue_path.display(),
+                catalogue.object.len()
+            );
+        }
+        let target = target_label(text, &p.to_string(), &file.target, &catalogue)?;
+
+        let tree_path = given(&file.tree);
+        if !tree_path.is_file() {
+            bail!(
+                "{p}: tree = {}: no such file ({})",
+                file.tree.display(),
+                tree_path.display()
+            );
+        }
+        if let Some(id) = &file.tree_id {
+            if id.trim().is_empty() {
+                bail!("{p}: tree_id is empty: name a tree in the file or omit it");
+            }
+        }
+
+        let scene = match (&file.scene.file, &file.scene.random) {
+            (Some(f), None) => SceneChoice::File(given(f)),
+            (None, Some(r)) => {
+                if !RANDOM_OBJECTS.contains(&r.objects) {
+                    bail!("{p}: scene.random.objects = {}: allowed 2..=6", r.objects);
+                }
+                SceneChoice::Random(r.clone())
+            }
+            _ => bail!("{p}: [scene] needs exactly one of `file` and `random`"),
+        };
+
+        let kind = file.classifier.kind.unwrap_or(ClassifierKind::Learned);
+        let classifier = match kind {
+            ClassifierKind::Learned => {
+                if file.classifier.single_hand.is_some() || file.classifier.verification.is_some() {
+                    bail!(
+                        "{p}: classifier.single_hand / classifier.verification belong to \
+                         kind = \"calibrated\"; this classifier is \"learned\""
+                    );
+                }
+                ClassifierChoice::Learned {
+                    model_dir: or_default(&file.classifier.model, "models/classifier"),
+                }
+            }
+            ClassifierKind::Calibrated => {
+                if file.classifier.model.is_some() {
+                    bail!("{p}: classifier.model belongs to kind = \"learned\"");
+                }
+                let check = |field: &str, c: &Option<CalibratedConfig>| {
+                    let c = c.clone().ok_or_else(|| {
+                        anyhow!(
+                            "{p}: classifier.{field} is missing: kind = \"calibrated\" needs \
+                             [classifier.single_hand] and [classifier.verification]"
+                        )
+                    })?;
+                    c.validate()
+                        .map_err(|e| anyhow!("{p}: classifier.{field}: {e}"))?;
+                    Ok::<_, anyhow::Error>(c)
+                };
+                ClassifierChoice::Calibrated {
+                    single_hand: check("single_hand", &file.classifier.single_hand)?,
+                    verification: check("verification", &file.classifier.verification)?,
+                }
+            }
+        };
+
+        file.limits.validate().map_err(|e| anyhow!("{p}: {e}"))?;
+        file.runtime.validate().map_err(|e| anyhow!("{p}: {e}"))?;
+        let c = &file.campaign;
+        if !(RANDOM_OBJECTS.contains(&c.objects[0])
+            && RANDOM_OBJECTS.contains(&c.objects[1])
+            && c.objects[0] <= c.objects[1])
+        {
+            bail!(
+                "{p}: campaign.objects = [{}, {}]: allowed [min, max] with 2 <= min <= max <= 6",
+                c.objects[0],
+                c.objects[1]
+            );
+        }
+        if !(0.0..=1.0).contains(&c.target_absent_share) {
+            bail!(
+                "{p}: campaign.target_absent_share = {}: allowed [0, 1]",
+                c.target_absent_share
+            );
+        }
+
+        let planning_path = or_default(&file.configs.planning, "configs/planning.toml");
+        let planning = PlanningConfig::from_file(&planning_path)
+            .map_err(|e| anyhow!("{p}: configs.planning = {}: {e}", planning_path.display()))?;
+        let control_path = or_default(&file.configs.control, "configs/control.toml");
+        let control_text = std::fs::read_to_string(&control_path)
+            .with_context(|| format!("{p}: configs.control = {}", control_path.display()))?;
+        let control = ControlConfig::from_toml(&control_text)
+            .map_err(|e| anyhow!("{p}: configs.control = {}: {e}", control_path.display()))?;
+        let perception_path = or_default(&file.configs.perception, "configs/perception.toml");
+        let mut perception = PerceptionConfig::load(&perception_path).map_err(|e| {
+            anyhow!(
+                "{p}: configs.perception = {}: {e}",
+                perception_path.display()
+            )
+        })?;
+        perception.classifier = kind;
+        perception.fusion.rule = file.evidence_policy;
+        let sim_path = or_default(&file.configs.sim, "configs/sim.toml");
+        let mut sim = SimConfig::load(&sim_path)
+            .map_err(|e| anyhow!("{p}: configs.sim = {}: {e}", sim_path.display()))?;
+        sim.seed = file.seed;
+
+        let output_dir = match &file.output_dir {
+            Some(o) => given(o),
+            None => PathBuf::from("runs").join(&name),
+        };
+        let spec = MissionSpec {
+            name,
+            tree_path,
+            tree_id: file.tree_id.clone(),
+            target,
+            class_names: catalogue.object.iter().map(|o| o.name.clone()).collect(),
+            evidence_policy: file.evidence_policy,
+            limits: file.limits.clone(),
+            planning,
+            control,
+            perception,
+            runtime: file.runtime.clone(),
+            seed: file.seed,
+        };
+        Ok(Self {
+            path: path.to_path_buf(),
+            text: text.to_string(),
+            spec,
+            catalogue,
+            sim,
+            scene,
+            classifier,
+            output_dir,
+            campaign: file.campaign.clone(),
+            ros2: file.ros2.clone(),
+        })
+    }
+
+    /// The target's names, as the user wrote them.
+    pub fn target_names(&self) -> (String, String) {
+        (
+            self.spec.class_names[self.spec.target.object].clone(),
+            self.spec.target.weight.name().to_string(),
+        )
+    }
+
+    /// Builds the scene: reads the file, or draws the random scatter.
+    pub fn build_scene(&self) -> anyhow::Result<Scene> {
+        let bounds = self.sim.world.workspace_bounds_m();
+        match &self.scene {
+            SceneChoice::File(f) => Scene::load(f, &self.catalogue, bounds)
+                .with_context(|| format!("{}: scene.file", self.path.display())),
+            SceneChoice::Random(r) => {
+                let seed = r.seed.unwrap_or(self.spec.seed);
+                random_scene(
+                    &self.catalogue,
+                    bounds,
+                    self.spec.target,
+                    r.objects,
+                    r.target,
+                    seed,
+                )
+            }
+        }
+    }
+}
+
+fn target_label(
+    text: &str,
+    path: &str,
+    target: &TargetEntry,
+    catalogue: &Catalogue,
+) -> anyhow::Result<Label> {
+    let object_name = target.object.get_ref();
+    let spawnable = || {
+        catalogue
+            .object
+            .iter()
+            .filter(|o| o.shape.is_some())
+            .map(|o| o.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let index = catalogue
+        .object
+        .iter()
+        .position(|o| &o.name == object_name && o.shape.is_some())
+        .ok_or_else(|| {
+            anyhow!(
+                "{path}:{}: target.object = \"{object_name}\": unknown object class; valid: {}",
+                line_of(text, target.object.span().start),
+                spawnable()
+            )
+        })?;
+    let spec = &catalogue.object[index];
+    let weight_name = target.weight.get_ref();
+    let known = spec
+        .weights
+        .iter()
+        .map(|w| w.class.name())
+        .collect::<Vec<_>>();
+    let weight = weight_from_name(weight_name)
+        .filter(|w| known.contains(&w.name()))
+        .ok_or_else(|| {
+            anyhow!(
+                "{path}:{}: target.weight = \"{weight_name}\": {object_name} comes in {}",
+                line_of(text, target.weight.span().start),
+                known.join(", ")
+            )
+        })?;
+    Label::new(index, weight).map_err(|e| anyhow!("{path}: target: {e}"))
+}
+
+/// A seeded random scene of `objects` objects: with the target placed at a
+/// random pose and the rest scattered by the simulator's scene scatter
+/// (never the target's object class), or, when absent, all scattered from
+/// every other class.
+pub fn random_scene(
+    catalogue: &Catalogue,
+    bounds_m: [f64; 4],
+    target: Label,
+    objects: usize,
+    presence: TargetPresence,
+    seed: u64,
+) -> anyhow::Result<Scene> {
+    let target_spec = &catalogue.object[target.object];
+    let others: Vec<String> = catalogue
+        .object
+        .iter()
+        .filter(|o| o.shape.is_some() && o.name != target_spec.name)
+        .map(|o| format!("\"{}\"", o.name))
+        .collect();
+    let mut text = String::new();
+    let mut scattered = objects;
+    if presence == TargetPresence::Present {
+        let variant = target_spec
+            .weights
+            .iter()
+            .find(|w| weight_of_sim(w.class) == target.weight)
+            .ok_or_else(|| {
+                anyhow!(
+                    "target {} has no {} variant",
+                    target_spec.name,
+                    target.weight.name()
+                )
+            })?;
+        let shape = target_spec
+            .shape
+            .clone()
+            .ok_or_else(|| anyhow!("target {} has no shape", target_spec.name))?;
+        let mut noise = Noise::new(seed, TARGET_PLACEMENT_STREAM);
+        let margin_m = 0.03;
+        let mut placed = None;
+        for _ in 0..TARGET_PLACEMENT_ATTEMPTS {
+            let candidate = Placement {
+                name: target_spec.name.clone(),
+                weight: variant.class,
+                mass_kg: variant.mass_kg,
+                shape: shape.clone(),
+                friction: target_spec.friction,
+                position_m: [
+                    noise.uniform_in(bounds_m[0], bounds_m[1]),
+                    noise.uniform_in(bounds_m[2], bounds_m[3]),
+                ],
+                yaw_rad: noise.uniform_in(-std::f64::consts::PI, std::f64::consts::PI),
+            };
+            let fp = candidate.footprint_m();
+            if fp[0] >= bounds_m[0] + margin_m
+                && fp[1] <= bounds_m[1] - margin_m
+                && fp[2] >= bounds_m[2] + margin_m
+                && fp[3] <= bounds_m[3] - margin_m
+            {
+                placed = Some(candidate);
+                break;
+            }
+        }
+        let t = placed.ok_or_else(|| {
+            anyhow!(
+                "could not place {} inside the workspace in {TARGET_PLACEMENT_ATTEMPTS} tries",
+                target_spec.name
+            )
+        })?;
+        text.push_str(&format!(
+            "[[object]]\nname = \"{}\"\nweight = \"{}\"\nposition_m = [{:?}, {:?}]\nyaw_rad = {:?}\n\n",
+            t.name,
+            t.weight.name(),
+            t.position_m[0],
+            t.position_m[1],
+            t.yaw_rad
+        ));
+        scattered -= 1;
+    }
+    text.push_str(&format!(
+        "[scatter]\nseed = {seed}\ncount = {scattered}\nnames = [{}]\nmin_gap_m = 0.03\n",
+        others.join(", ")
+    ));
+    Scene::parse(
+        &text,
+        &format!("random scene (seed {seed})"),
+        catalogue,
+        bounds_m,
+    )
+    .map_err(|e| anyhow!("{e}"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A mission file in the project root (so the default config paths
+    /// resolve), with `extra` appended.
+    fn parse(extra: &str) -> anyhow::Result<LoadedMission> {
+        let text = format!("tree = \"configs/trees/demo.xml\"\nseed = 3\n{extra}\n");
+        LoadedMission::parse(&text, Path::new("mission.toml"))
+    }
+
+    const TARGET: &str = "[target]\nobject = \"tomato_soup_can\"\nweight = \"light\"\n";
+    const RANDOM: &str = "[scene]\nrandom = { objects = 4, target = \"present\" }\n";
+
+    #[test]
+    fn defaults_and_target_indices() {
+        let m = parse(&format!("{TARGET}{RANDOM}")).unwrap();
+        assert_eq!(m.spec.name, "mission");
+        assert_eq!(m.spec.target.object, 0);
+        assert_eq!(m.spec.target.weight, WeightClass::Light);
+        assert_eq!(m.spec.class_names.len(), OBJECT_CLASSES);
+        assert_eq!(m.spec.evidence_policy, FusionRule::MaxConfidence);
+        assert_eq!(m.spec.seed, 3);
+        assert_eq!(m.sim.seed, 3);
+        assert_eq!(
+            m.classifier,
+            ClassifierChoice::Learned {
+                model_dir: PathBuf::from("models/classifier")
+            }
+        );
+        assert_eq!(m.output_dir, PathBuf::from("runs/mission"));
+        assert_eq!(m.spec.limits, SafetyLimits::default());
+        assert_eq!(m.spec.runtime, RuntimeConfig::default());
+    }
+
+    #[test]
+    fn errors_name_the_key_and_the_allowed_values() {
+        let e = parse(&format!("{TARGET}{RANDOM}colour = 3")).unwrap_err();
+        assert!(format!("{e:#}").contains("unknown field `colour`"), "{e:#}");
+        let e = parse(&format!(
+            "{RANDOM}[target]\nobject = \"teapot\"\nweight = \"light\"\n"
+        ))
+        .unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(msg.contains("target.object = \"teapot\""), "{msg}");
+        assert!(
+            msg.contains("tomato_soup_can") && msg.contains("mug"),
+            "{msg}"
+        );
+        assert!(msg.contains("mission.toml:"), "{msg}");
+        let e = parse(&format!(
+            "{RANDOM}[target]\nobject = \"tomato_soup_can\"\nweight = \"huge\"\n"
+        ))
+        .unwrap_err();
+        assert!(
+            format!("{e:#}").contains(
+                "target.weight = \"huge\": tomato_soup_can comes in light, medium, heavy"
+            ),
+            "{e:#}"
+        );
+        let e = parse(&format!(
+            "{TARGET}[scene]\nrandom = {{ objects = 9, target = \"present\" }}\n"
+        ))
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("scene.random.objects = 9: allowed 2..=6"));
+        let e = parse(&format!("{TARGET}[scene]\n")).unwrap_err();
+        assert!(format!("{e:#}").contains("exactly one of `file` and `random`"));
+        let e = parse(&format!("{TARGET}{RANDOM}[limits]\ntime_limit_s = -1.0\n")).unwrap_err();
+        assert!(
+            format!("{e:#}").contains("limits.time_limit_s = -1"),
+            "{e:#}"
+        );
+        let e = parse(&format!(
+            "{TARGET}{RANDOM}[runtime]\nconfidence_threshold = 2.0\n"
+        ))
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("runtime.confidence_threshold = 2"));
+        let e = parse(&format!(
+            "{TARGET}{RANDOM}[classifier]\nkind = \"calibrated\"\n"
+        ))
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("classifier.single_hand is missing"));
+        let e = parse(&format!("evidence_policy = \"vote\"\n{TARGET}{RANDOM}")).unwrap_err();
+        assert!(format!("{e:#}").contains("max_confidence"), "{e:#}");
+        let e = parse(&format!(
+            "{TARGET}{RANDOM}[campaign]\ntarget_absent_share = 1.5\n"
+        ))
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("campaign.target_absent_share = 1.5: allowed [0, 1]"));
+        let e = LoadedMission::parse(
+            &format!("tree = \"nowhere.xml\"\nseed = 1\n{TARGET}{RANDOM}"),
+            Path::new("m.toml"),
+        )
+        .unwrap_err();
+        assert!(format!("{e:#}").contains("tree = nowhere.xml: no such file"));
+    }
+
+    #[test]
+    fn calibrated_rates_are_checked() {
+        let m = parse(&format!(
+            "evidence_policy = \"fused\"\n{TARGET}{RANDOM}[classifier]\nkind = \"calibrated\"\n\
+             [classifier.single_hand]\nobject_accuracy = 0.786\nweight_accuracy = 0.757\n\
+             joint_accuracy = 0.614\nlookalike_pairs = []\nlookalike_share = 0.5\n\
+             confidence_right = [0.85, 1.0]\nconfidence_wrong = [0.5, 0.95]\n\
+             [classifier.verification]\nobject_accuracy = 1.0\nweight_accuracy = 1.0\n\
+             joint_accuracy = 1.0\nlookalike_pairs = []\nlookalike_share = 0.5\n\
+             confidence_right = [0.95, 1.0]\nconfidence_wrong = [0.5, 0.95]\n"
+        ))
+        .unwrap();
+        assert_eq!(m.spec.evidence_policy, FusionRule::Fused);
+        assert_eq!(m.spec.perception.fusion.rule, FusionRule::Fused);
+        assert_eq!(m.classifier.report_name(), "calibrated");
+        let e = parse(&format!(
+            "{TARGET}{RANDOM}[classifier]\nkind = \"calibrated\"\n\
+             [classifier.single_hand]\nobject_accuracy = 0.5\nweight_accuracy = 0.5\n\
+             joint_accuracy = 0.9\nlookalike_pairs = []\nlookalike_share = 0.5\n\
+             confidence_right = [0.85, 1.0]\nconfidence_wrong = [0.5, 0.95]\n\
+             [classifier.verification]\nobject_accuracy = 1.0\nweight_accuracy = 1.0\n\
+             joint_accuracy = 1.0\nlookalike_pairs = []\nlookalike_share = 0.5\n\
+             confidence_right = [0.95, 1.0]\nconfidence_wrong = [0.5, 0.95]\n"
+        ))
+        .unwrap_err();
+        assert!(
+            format!("{e:#}").contains("classifier.single_hand: ")
+                && format!("{e:#}").contains("joint_accuracy"),
+            "{e:#}"
+        );
+    }
+
+    #[test]
+    fn random_scenes_hold_or_lack_the_target_and_repeat_by_seed() {
+        let m = parse(&format!("{TARGET}{RANDOM}")).unwrap();
+        let bounds = m.sim.world.workspace_bounds_m();
+        for objects in 2..=6 {
+            for seed in 0..4 {
+                let present = random_scene(
+                    &m.catalogue,
+                    bounds,
+                    m.spec.target,
+                    objects,
+                    TargetPresence::Present,
+                    seed,
+                )
+                .unwrap();
+                assert_eq!(present.placements.len(), objects);
+                let targets = present
+                    .placements
+                    .iter()
+                    .filter(|p| p.name == "tomato_soup_can")
+                    .count();
+                assert_eq!(targets, 1);
+                assert_eq!(
+                    weight_of_sim(present.placements[0].weight),
+                    WeightClass::Light
+                );
+                let absent = random_scene(
+                    &m.catalogue,
+                    bounds,
+                    m.spec.target,
+                    objects,
+                    TargetPresence::Absent,
+                    seed,
+                )
+                .unwrap();
+                assert_eq!(absent.placements.len(), objects);
+                assert!(absent
+                    .placements
+                    .iter()
+                    .all(|p| p.name != "tomato_soup_can"));
+                let again = random_scene(
+                    &m.catalogue,
+                    bounds,
+                    m.spec.target,
+                    objects,
+                    TargetPresence::Absent,
+                    seed,
+                )
+                .unwrap();
+                assert_eq!(again, absent);
+            }
+        }
+    }
+}

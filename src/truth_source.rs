@@ -1,0 +1,234 @@
+//! What really is in the simulated world, for the calibrated classifier
+//! (the true label of the object being touched) and for scoring a finished
+//! mission against the simulator (which object rose, what each contact
+//! really was). Only the command line over the simulator reads it.
+
+use handsight_behaviors::mission::{ClassName, GroundTruthScore, MissionOutcome, MissionReport};
+use handsight_perception::{Label, WeightClass, NEGATIVE_OBJECT};
+use handsight_sim::{Catalogue, GroundTruth, ObjectShape, SimRobot};
+use nalgebra::{Point3, Vector3};
+
+use crate::mission_file::weight_of_sim;
+
+/// Rise above its start that counts an object as lifted, m (the lift is
+/// 10 cm; a push may tip an object by a few centimetres).
+pub const LIFTED_RISE_M: f64 = 0.05;
+/// How far from a contact's estimated centre the true object's surface may
+/// be for the contact to be that object, m.
+pub const CONTACT_MATCH_RADIUS_M: f64 = 0.06;
+
+/// Ground truth over a [`SimRobot`]: class indices by catalogue order.
+#[derive(Clone, Debug)]
+pub struct SimTruth {
+    class_names: Vec<String>,
+    shapes: Vec<ObjectShape>,
+}
+
+impl SimTruth {
+    /// Ground truth for `robot`'s objects, named by `catalogue` order.
+    pub fn new(catalogue: &Catalogue, robot: &SimRobot) -> Self {
+        Self {
+            class_names: catalogue.object.iter().map(|o| o.name.clone()).collect(),
+            shapes: robot.placements().map(|p| p.shape.clone()).collect(),
+        }
+    }
+
+    /// The label of object `i` of `truth`.
+    fn label_of(&self, truth: &GroundTruth, i: usize) -> Label {
+        let o = &truth.objects[i];
+        let object = self
+            .class_names
+            .iter()
+            .position(|n| *n == o.name)
+            .unwrap_or(NEGATIVE_OBJECT);
+        Label {
+            object,
+            weight: weight_of_sim(o.weight),
+        }
+    }
+
+    /// The true label of the object whose surface is nearest `point_m`, if
+    /// within `radius_m`; the negative class with weight none otherwise.
+    pub fn label_near_truth(&self, truth: &GroundTruth, point_m: [f64; 3], radius_m: f64) -> Label {
+        let p = Point3::from(Vector3::from(point_m));
+        let mut best: Option<(usize, f64)> = None;
+        for (i, o) in truth.objects.iter().enumerate() {
+            let Some(shape) = self.shapes.get(i) else {
+                continue;
+            };
+            let local = o.pose.inverse_transform_point(&p);
+            let d = distance_outside(shape, local.coords);
+            if d <= radius_m && best.is_none_or(|(_, b)| d < b) {
+                best = Some((i, d));
+            }
+        }
+        match best {
+            Some((i, _)) => self.label_of(truth, i),
+            None => Label {
+                object: NEGATIVE_OBJECT,
+                weight: WeightClass::None,
+            },
+        }
+    }
+
+    /// [`label_near_truth`](Self::label_near_truth) at the robot's current frame.
+    pub fn label_near(&self, robot: &SimRobot, point_m: [f64; 3], radius_m: f64) -> Label {
+        self.label_near_truth(&robot.ground_truth(), point_m, radius_m)
+    }
+
+    /// A label as the report writes it.
+    pub fn class_name(&self, label: Label) -> ClassName {
+        ClassName {
+            object: self
+                .class_names
+                .get(label.object)
+                .cloned()
+                .unwrap_or_else(|| "negative".to_string()),
+            weight: label.weight.name().to_string(),
+        }
+    }
+
+    /// Fills `report.ground_truth` from the world at the start and now, and
+    /// turns a `retrieved` whose lifted object is not the target into
+    /// `wrong_object` (and one where nothing rose into `aborted`, saying so).
+    pub fn score(
+        &self,
+        report: &mut MissionReport,
+        start: &GroundTruth,
+        end: &GroundTruth,
+        target: Label,
+    ) {
+        let target_present = (0..start.objects.len()).any(|i| self.label_of(start, i) == target);
+        let lifted = (0..end.objects.len().min(start.objects.len()))
+            .filter(|&i| {
+                end.objects[i].pose.translation.z - start.objects[i].pose.translation.z
+                    >= LIFTED_RISE_M
+            })
+            .max_by(|&a, &b| {
+                let rise = |i: usize| {
+                    end.objects[i].pose.translation.z - start.objects[i].pose.translation.z
+                };
+                rise(a).total_cmp(&rise(b))
+            })
+            .map(|i| self.label_of(end, i));
+        // Contacts are matched against the world at the start: objects move
+        // when pushed, but the map's centre estimate is where they were met.
+        let contacts: Vec<(u32, ClassName)> = report
+            .contacts
+            .iter()
+            .map(|c| {
+                let l = self.label_near_truth(start, c.centre_m, CONTACT_MATCH_RADIUS_M);
+                (c.id, self.class_name(l))
+            })
+            .collect();
+        let truth_of = |id: u32| contacts.iter().find(|(c, _)| *c == id).map(|(_, n)| n);
+        let correct = |decision: &ClassName, truth: &ClassName| {
+            [
+                decision.object == truth.object,
+                decision.weight == truth.weight,
+            ]
+        };
+        let (single_hand_correct, verification_correct) = match &report.identified {
+            Some(id) => match truth_of(id.contact_id) {
+                Some(t) => (
+                    Some(correct(&id.single_hand.label, t)),
+                    id.verification.as_ref().map(|v| correct(&v.label, t)),
+                ),
+                None => (None, None),
+            },
+            None => (None, None),
+        };
+        if report.outcome == MissionOutcome::Retrieved {
+            match lifted {
+                Some(l) if l == target => {}
+                Some(l) => {
+                    let n = self.class_name(l);
+                    report.outcome = MissionOutcome::WrongObject;
+                    report.reason = format!(
+                        "lifted a {} {} (ground truth), not the target",
+                        n.weight, n.object
+                    );
+                }
+                None => {
+                    report.outcome = MissionOutcome::Aborted;
+                    report.reason = format!(
+                        "{} (the runtime reported retrieved, but no object rose {LIFTED_RISE_M} m \
+                         by ground truth)",
+                        report.reason
+                    );
+                }
+            }
+        }
+        report.ground_truth = Some(GroundTruthScore {
+            target_present,
+            lifted: lifted.map(|l| self.class_name(l)),
+            contacts,
+            single_hand_correct,
+            verification_correct,
+        });
+    }
+}
+
+/// Distance from `p` (object frame, origin at the shape's centre) to the
+/// shape, 0 inside. Frustums: the radial distance at the nearest height, an
+/// upper bound of the true distance that is exact on the rims' planes.
+fn distance_outside(shape: &ObjectShape, p: Vector3<f64>) -> f64 {
+    match shape {
+        ObjectShape::Box { size_m } => {
+            let d = Vector3::new(
+                (p.x.abs() - size_m[0] / 2.0).max(0.0),
+                (p.y.abs() - size_m[1] / 2.0).max(0.0),
+                (p.z.abs() - size_m[2] / 2.0).max(0.0),
+            );
+            d.norm()
+        }
+        ObjectShape::Cylinder { radius_m, height_m } => {
+            let dr = (p.xy().norm() - radius_m).max(0.0);
+            let dz = (p.z.abs() - height_m / 2.0).max(0.0);
+            dr.hypot(dz)
+        }
+        ObjectShape::Sphere { radius_m } => (p.norm() - radius_m).max(0.0),
+        ObjectShape::Frustum {
+            bottom_radius_m,
+            top_radius_m,
+            height_m,
+        } => {
+            let h = height_m / 2.0;
+            let z = p.z.clamp(-h, h);
+            let t = (z + h) / height_m;
+            let r = bottom_radius_m + t * (top_radius_m - bottom_radius_m);
+            let dr = (p.xy().norm() - r).max(0.0);
+            dr.hypot((p.z.abs() - h).max(0.0))
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn distances_to_shapes() {
+        let b = ObjectShape::Box {
+            size_m: [0.2, 0.1, 0.1],
+        };
+        assert_eq!(distance_outside(&b, Vector3::new(0.0, 0.0, 0.0)), 0.0);
+        assert!((distance_outside(&b, Vector3::new(0.15, 0.0, 0.0)) - 0.05).abs() < 1e-12);
+        let c = ObjectShape::Cylinder {
+            radius_m: 0.05,
+            height_m: 0.1,
+        };
+        assert!((distance_outside(&c, Vector3::new(0.0, 0.08, 0.0)) - 0.03).abs() < 1e-12);
+        assert!((distance_outside(&c, Vector3::new(0.0, 0.0, 0.09)) - 0.04).abs() < 1e-12);
+        let s = ObjectShape::Sphere { radius_m: 0.03 };
+        assert!((distance_outside(&s, Vector3::new(0.0, 0.0, 0.05)) - 0.02).abs() < 1e-12);
+        let f = ObjectShape::Frustum {
+            bottom_radius_m: 0.04,
+            top_radius_m: 0.06,
+            height_m: 0.1,
+        };
+        assert!((distance_outside(&f, Vector3::new(0.07, 0.0, 0.05)) - 0.01).abs() < 1e-12);
+        assert!((distance_outside(&f, Vector3::new(0.07, 0.0, -0.05)) - 0.03).abs() < 1e-12);
+        assert_eq!(distance_outside(&f, Vector3::new(0.0, 0.0, 0.0)), 0.0);
+    }
+}
