@@ -8,6 +8,7 @@
 
 pub mod error;
 pub mod mission;
+pub mod skills;
 pub mod tree;
 
 pub use error::Error;

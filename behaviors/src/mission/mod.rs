@@ -7,11 +7,13 @@
 //! these types.
 
 mod cycle;
+mod error;
 mod report;
 mod runtime_config;
 mod spec;
 
 pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, MissionPhase};
+pub use error::MissionError;
 pub use report::{
     ClassName, ContactReport, GroundTruthScore, Identification, LabelConfidence, MissionOutcome,
     MissionReport, PerArm, PushReport,

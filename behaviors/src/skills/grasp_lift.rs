@@ -1,0 +1,189 @@
+//! Admittance grasp, lift and hold: both hands regulate the normal force
+//! the force allocation gave them (weight-informed), then rise together by
+//! the lift height and hold there.
+
+use handsight_control::{GraspClosing, GraspClosingConfig};
+use handsight_perception::RepresentationConfig;
+use handsight_robot::{Hand, HandCommand, Observation, PerHand, Twist, Wrench};
+use nalgebra::Vector3;
+
+use super::hand_frames::hand_measurement;
+use super::{SkillStatus, SkillsConfig};
+use crate::mission::MissionError;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    Gripping,
+    Lifting,
+    Holding,
+    Held,
+}
+
+/// Grasp with the allocated force, lift, hold.
+///
+/// Ends [`SkillStatus::Succeeded`] after `hold_s` at the lift height (the
+/// grip is then still held and the hands still); [`SkillStatus::Failed`]
+/// when a hand's contact force stays below the closing threshold for
+/// `lost_contact_s` (the object slipped or was lost) or the lift times out.
+#[derive(Clone, Debug)]
+pub struct GraspLiftHold {
+    closers: PerHand<GraspClosing>,
+    grip_force_n: PerHand<f64>,
+    threshold_n: f64,
+    skills: SkillsConfig,
+    phase: Phase,
+    status: SkillStatus,
+    phase_s: f64,
+    start_z_m: Option<f64>,
+    lifted_m: f64,
+    held_s: f64,
+    below_s: PerHand<f64>,
+    contact_force_n: PerHand<f64>,
+    tare: PerHand<Wrench>,
+}
+
+impl GraspLiftHold {
+    /// Grip along `directions` (world, palm toward object) with
+    /// `grip_force_n` per hand; `tare` is the skin tare taken with the hands
+    /// free ([`crate::skills::VerificationSqueeze::tare`]).
+    pub fn new(
+        directions: PerHand<Vector3<f64>>,
+        grip_force_n: PerHand<f64>,
+        tare: PerHand<Wrench>,
+        closing: &GraspClosingConfig,
+        skills: &SkillsConfig,
+    ) -> Result<Self, MissionError> {
+        skills.validate()?;
+        let mut closers = PerHand {
+            left: GraspClosing::new(closing.clone(), directions.left)?,
+            right: GraspClosing::new(closing.clone(), directions.right)?,
+        };
+        for hand in Hand::BOTH {
+            closers[hand].set_normal_force_setpoint_n(grip_force_n[hand])?;
+        }
+        Ok(Self {
+            closers,
+            grip_force_n,
+            threshold_n: closing.contact_threshold_n,
+            skills: skills.clone(),
+            phase: Phase::Gripping,
+            status: SkillStatus::Running,
+            phase_s: 0.0,
+            start_z_m: None,
+            lifted_m: 0.0,
+            held_s: 0.0,
+            below_s: PerHand::default(),
+            contact_force_n: PerHand::default(),
+            tare,
+        })
+    }
+
+    /// One cycle: the command for both hands.
+    pub fn step(
+        &mut self,
+        obs: &Observation,
+        dt_s: f64,
+        representation: &RepresentationConfig,
+    ) -> Result<PerHand<HandCommand>, MissionError> {
+        if matches!(self.status, SkillStatus::Failed(_)) {
+            return Ok(PerHand::new(
+                HandCommand::Twist(Twist::zero()),
+                HandCommand::Twist(Twist::zero()),
+            ));
+        }
+        self.phase_s += dt_s;
+        let mean_z = 0.5 * (obs.hands.left.pose.position_m.z + obs.hands.right.pose.position_m.z);
+        let start_z = *self.start_z_m.get_or_insert(mean_z);
+        self.lifted_m = mean_z - start_z;
+        let lift = match self.phase {
+            Phase::Lifting => self.skills.lift_speed_m_per_s,
+            _ => 0.0,
+        };
+        let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
+        for hand in Hand::BOTH {
+            let m = hand_measurement(&obs.hands[hand], dt_s, representation, &self.tare[hand])?;
+            let step = self.closers[hand].step(&m)?;
+            self.contact_force_n[hand] = step.contact_force_n;
+            let mut twist = step.twist;
+            twist.linear += Vector3::new(0.0, 0.0, lift);
+            out[hand] = HandCommand::Twist(twist);
+            if step.contact_force_n < self.threshold_n && self.phase != Phase::Gripping {
+                self.below_s[hand] += dt_s;
+            } else {
+                self.below_s[hand] = 0.0;
+            }
+            if self.below_s[hand] > self.skills.lost_contact_s {
+                self.status = SkillStatus::Failed(format!(
+                    "{} hand lost contact while {} (below {} N for {:.2} s)",
+                    hand.name(),
+                    if self.phase == Phase::Lifting {
+                        "lifting"
+                    } else {
+                        "holding"
+                    },
+                    self.threshold_n,
+                    self.below_s[hand]
+                ));
+                return Ok(PerHand::new(
+                    HandCommand::Twist(Twist::zero()),
+                    HandCommand::Twist(Twist::zero()),
+                ));
+            }
+        }
+        match self.phase {
+            Phase::Gripping if self.phase_s >= self.skills.grip_settle_s => {
+                self.phase = Phase::Lifting;
+                self.phase_s = 0.0;
+            }
+            Phase::Lifting if self.lifted_m >= self.skills.lift_height_m => {
+                self.phase = Phase::Holding;
+                self.phase_s = 0.0;
+            }
+            Phase::Lifting
+                if self.phase_s
+                    > self
+                        .skills
+                        .timeout_s(self.skills.lift_height_m / self.skills.lift_speed_m_per_s) =>
+            {
+                self.status = SkillStatus::Failed(format!(
+                    "lift reached {:.3} m of {:.3} m before the timeout",
+                    self.lifted_m, self.skills.lift_height_m
+                ));
+            }
+            Phase::Holding => {
+                self.held_s = self.phase_s;
+                if self.phase_s >= self.skills.hold_s {
+                    self.phase = Phase::Held;
+                    self.status = SkillStatus::Succeeded;
+                }
+            }
+            _ => {}
+        }
+        Ok(out)
+    }
+
+    /// Where the grasp stands.
+    pub fn status(&self) -> &SkillStatus {
+        &self.status
+    }
+
+    /// How far the hands have risen since the grasp began, m.
+    pub fn lifted_m(&self) -> f64 {
+        self.lifted_m
+    }
+
+    /// How long the object has been held at the lift height, s.
+    pub fn held_s(&self) -> f64 {
+        self.held_s
+    }
+
+    /// The allocated grip force per hand, N.
+    pub fn grip_force_n(&self) -> PerHand<f64> {
+        self.grip_force_n
+    }
+
+    /// Each hand's last measured contact force, N.
+    pub fn contact_force_n(&self) -> PerHand<f64> {
+        self.contact_force_n
+    }
+}

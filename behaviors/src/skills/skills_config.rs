@@ -1,0 +1,134 @@
+//! The skills' own parameters: speeds, gains, tolerances and durations of
+//! the motions that the controllers in `handsight-control` do not set.
+
+use serde::{Deserialize, Serialize};
+
+use crate::mission::MissionError;
+
+/// Skill parameters (the `[runtime.skills]` table of a mission file). Paper
+/// 003 values where it gives them; the rest are stated engineering choices.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SkillsConfig {
+    /// Hand speed along the zig-zag lanes, m/s (not in the paper).
+    pub sweep_speed_m_per_s: f64,
+    /// Hand speed for repositioning and grasp approaches, m/s.
+    pub transit_speed_m_per_s: f64,
+    /// Proportional gain of pose tracking, 1/s: commanded speed per metre
+    /// of position error (capped by the skill's speed).
+    pub position_gain_per_s: f64,
+    /// Proportional gain of orientation tracking, 1/s.
+    pub rotation_gain_per_s: f64,
+    /// A waypoint counts as reached within this distance, m.
+    pub waypoint_tolerance_m: f64,
+    /// A push the object holds back ends after this factor times its
+    /// nominal duration (distance / speed).
+    pub push_time_factor: f64,
+    /// Back-off along the push normal after a push, m (paper: "a small
+    /// retraction").
+    pub push_retract_m: f64,
+    /// A skill fails when it takes more than this factor times its nominal
+    /// duration, plus `timeout_margin_s`.
+    pub timeout_factor: f64,
+    /// Added to every skill timeout, s.
+    pub timeout_margin_s: f64,
+    /// Gap between palm and object at which grasp closing starts, m.
+    pub pre_touch_gap_m: f64,
+    /// Hand-centre height for moves over the workspace (above every
+    /// object), m above the table.
+    pub transit_height_m: f64,
+    /// How long the bimanual verification squeeze records once both hands
+    /// touch, s (>= one window of T = 100 frames at 100 Hz).
+    pub verification_record_s: f64,
+    /// Friction coefficient assumed between skin and object for the force
+    /// allocation (not measured by touch).
+    pub assumed_friction: f64,
+    /// Time the allocated grip force is regulated before lifting, s.
+    pub grip_settle_s: f64,
+    /// Lift height, m (issue #8: 10 cm).
+    pub lift_height_m: f64,
+    /// Lift speed, m/s.
+    pub lift_speed_m_per_s: f64,
+    /// Hold time at the top, s (issue #8: 2 s).
+    pub hold_s: f64,
+    /// A hand whose contact force stays below the closing threshold this
+    /// long while gripping has lost the object, s.
+    pub lost_contact_s: f64,
+}
+
+impl Default for SkillsConfig {
+    fn default() -> Self {
+        Self {
+            sweep_speed_m_per_s: 0.05,
+            transit_speed_m_per_s: 0.08,
+            position_gain_per_s: 4.0,
+            rotation_gain_per_s: 3.0,
+            waypoint_tolerance_m: 0.006,
+            push_time_factor: 1.5,
+            push_retract_m: 0.01,
+            timeout_factor: 3.0,
+            timeout_margin_s: 2.0,
+            pre_touch_gap_m: 0.015,
+            transit_height_m: 0.25,
+            verification_record_s: 1.5,
+            assumed_friction: 0.4,
+            grip_settle_s: 0.5,
+            lift_height_m: 0.10,
+            lift_speed_m_per_s: 0.05,
+            hold_s: 2.0,
+            lost_contact_s: 0.3,
+        }
+    }
+}
+
+impl SkillsConfig {
+    /// Checks every field; the error names it and its range.
+    pub fn validate(&self) -> Result<(), MissionError> {
+        let positive = [
+            ("sweep_speed_m_per_s", self.sweep_speed_m_per_s, 1.0),
+            ("transit_speed_m_per_s", self.transit_speed_m_per_s, 1.0),
+            ("position_gain_per_s", self.position_gain_per_s, 100.0),
+            ("rotation_gain_per_s", self.rotation_gain_per_s, 100.0),
+            ("waypoint_tolerance_m", self.waypoint_tolerance_m, 0.1),
+            ("timeout_factor", self.timeout_factor, 100.0),
+            ("push_time_factor", self.push_time_factor, 100.0),
+            ("pre_touch_gap_m", self.pre_touch_gap_m, 0.2),
+            ("transit_height_m", self.transit_height_m, 1.0),
+            ("verification_record_s", self.verification_record_s, 30.0),
+            ("assumed_friction", self.assumed_friction, 2.0),
+            ("lift_height_m", self.lift_height_m, 0.5),
+            ("lift_speed_m_per_s", self.lift_speed_m_per_s, 1.0),
+            ("lost_contact_s", self.lost_contact_s, 10.0),
+        ];
+        for (name, v, max) in positive {
+            if !(v.is_finite() && v > 0.0 && v <= max) {
+                return Err(MissionError::config(
+                    format!("runtime.skills.{name}"),
+                    v,
+                    format!("in (0, {max}]"),
+                ));
+            }
+        }
+        let non_negative = [
+            ("push_retract_m", self.push_retract_m, 0.1),
+            ("timeout_margin_s", self.timeout_margin_s, 60.0),
+            ("grip_settle_s", self.grip_settle_s, 10.0),
+            ("hold_s", self.hold_s, 60.0),
+        ];
+        for (name, v, max) in non_negative {
+            if !(v.is_finite() && (0.0..=max).contains(&v)) {
+                return Err(MissionError::config(
+                    format!("runtime.skills.{name}"),
+                    v,
+                    format!("in [0, {max}]"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The timeout of a motion that nominally takes `nominal_s`.
+    pub fn timeout_s(&self, nominal_s: f64) -> f64 {
+        self.timeout_factor * nominal_s + self.timeout_margin_s
+    }
+}

@@ -1,0 +1,241 @@
+//! Bimanual verification squeeze (paper 003, III-B c): both hands move to
+//! opposite sides of the candidate, close in under admittance until each
+//! feels the 0.3 N contact threshold, and record both hands' frames for
+//! the verification classification. The grip is then held at the
+//! threshold force until the next skill takes over or a stop.
+
+use handsight_control::{ClosingPhase, GraspClosing, GraspClosingConfig};
+use handsight_perception::RepresentationConfig;
+use handsight_planning::BimanualGrasp;
+use handsight_robot::{EePose, Hand, HandCommand, Observation, PerHand, Twist, Wrench};
+use nalgebra::{Isometry3, Translation3, Vector3};
+
+use super::hand_frames::{hand_measurement, robot_orientation, skin_tare};
+use super::{PathFollower, SkillStatus, SkillsConfig, Trajectory};
+use crate::mission::MissionError;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Phase {
+    Approaching,
+    Closing,
+    Recording,
+    Holding,
+}
+
+/// Both hands' verification squeeze.
+///
+/// Ends [`SkillStatus::Succeeded`] once both hands touch and
+/// `verification_record_s` of frames are recorded (then keeps regulating
+/// the contact force: the grip is held); [`SkillStatus::Failed`] when the
+/// approach or the closing times out (the hands then hold still).
+#[derive(Clone, Debug)]
+pub struct VerificationSqueeze {
+    paths: PerHand<PathFollower>,
+    closers: PerHand<GraspClosing>,
+    directions: PerHand<Vector3<f64>>,
+    skills: SkillsConfig,
+    trajectory: Trajectory,
+    phase: Phase,
+    status: SkillStatus,
+    phase_s: f64,
+    approach_timeout_s: f64,
+    closing_timeout_s: f64,
+    contact_force_n: PerHand<f64>,
+    tare: PerHand<Wrench>,
+}
+
+impl VerificationSqueeze {
+    /// A squeeze whose hands follow `paths` (robot-frame poses; the last is
+    /// the pre-touch pose) and then close along `directions` (world, from
+    /// each palm toward the object).
+    pub fn new(
+        paths: PerHand<Vec<Isometry3<f64>>>,
+        directions: PerHand<Vector3<f64>>,
+        closing: &GraspClosingConfig,
+        skills: &SkillsConfig,
+        start: PerHand<EePose>,
+    ) -> Result<Self, MissionError> {
+        skills.validate()?;
+        let closers = PerHand {
+            left: GraspClosing::new(closing.clone(), directions.left)?,
+            right: GraspClosing::new(closing.clone(), directions.right)?,
+        };
+        let paths = paths.map(|_, p| PathFollower::new(p, skills.transit_speed_m_per_s));
+        let longest_m = Hand::BOTH
+            .into_iter()
+            .map(|h| paths[h].remaining_length_m(&start[h]))
+            .fold(0.0, f64::max);
+        let closing_nominal_s = 2.0 * skills.pre_touch_gap_m / closing.approach_speed_m_per_s;
+        Ok(Self {
+            paths,
+            closers,
+            directions,
+            skills: skills.clone(),
+            trajectory: Trajectory::new(PerHand::new(true, true)),
+            phase: Phase::Approaching,
+            status: SkillStatus::Running,
+            phase_s: 0.0,
+            approach_timeout_s: skills.timeout_s(longest_m / skills.transit_speed_m_per_s),
+            closing_timeout_s: skills.timeout_s(closing_nominal_s),
+            contact_force_n: PerHand::default(),
+            tare: PerHand::default(),
+        })
+    }
+
+    /// The squeeze for a synthesised grasp, from the hands at `start`: each
+    /// hand rises to `transit_height_m`, moves over its approach pose,
+    /// descends to it, then goes in to `pre_touch_gap_m` short of the touch
+    /// distance, palm on the grasp axis.
+    pub fn from_grasp(
+        grasp: &BimanualGrasp,
+        table_z_m: f64,
+        start: PerHand<EePose>,
+        closing: &GraspClosingConfig,
+        skills: &SkillsConfig,
+    ) -> Result<Self, MissionError> {
+        let transit_z = table_z_m + skills.transit_height_m;
+        let mut paths = PerHand::new(Vec::new(), Vec::new());
+        let mut directions = PerHand::new(Vector3::zeros(), Vector3::zeros());
+        for hand in Hand::BOTH {
+            let g = match hand {
+                Hand::Left => &grasp.left,
+                Hand::Right => &grasp.right,
+            };
+            let q = robot_orientation(&g.grasp_pose.rotation);
+            let n = g.palm_normal.into_inner();
+            let approach = g.approach_pose.translation.vector;
+            let touch = grasp.centre_m.coords - n * (g.touch_distance_m + skills.pre_touch_gap_m);
+            let pre_touch = Vector3::new(touch.x, touch.y, g.grasp_pose.translation.z);
+            let here = start[hand].position_m;
+            let at = |p: Vector3<f64>| Isometry3::from_parts(Translation3::from(p), q);
+            paths[hand] = vec![
+                Isometry3::from_parts(
+                    Translation3::new(here.x, here.y, transit_z.max(here.z)),
+                    start[hand].orientation,
+                ),
+                at(Vector3::new(
+                    approach.x,
+                    approach.y,
+                    transit_z.max(approach.z),
+                )),
+                at(approach),
+                at(pre_touch),
+            ];
+            directions[hand] = n;
+        }
+        Self::new(paths, directions, closing, skills, start)
+    }
+
+    /// One cycle: the command for both hands.
+    pub fn step(
+        &mut self,
+        obs: &Observation,
+        dt_s: f64,
+        representation: &RepresentationConfig,
+    ) -> Result<PerHand<HandCommand>, MissionError> {
+        self.phase_s += dt_s;
+        if matches!(self.status, SkillStatus::Failed(_)) {
+            return Ok(PerHand::new(
+                HandCommand::Twist(Twist::zero()),
+                HandCommand::Twist(Twist::zero()),
+            ));
+        }
+        match self.phase {
+            Phase::Approaching => {
+                let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
+                for hand in Hand::BOTH {
+                    out[hand] = HandCommand::Twist(
+                        self.paths[hand].step(&obs.hands[hand].pose, &self.skills),
+                    );
+                }
+                if self.paths.left.is_done() && self.paths.right.is_done() {
+                    // Free hands, a gap short of the object: tare the skin.
+                    for hand in Hand::BOTH {
+                        self.tare[hand] = skin_tare(&obs.hands[hand], representation)?;
+                    }
+                    self.enter(Phase::Closing);
+                } else if self.phase_s > self.approach_timeout_s {
+                    return Ok(self.fail(format!(
+                        "grasp approach not finished after {:.1} s",
+                        self.approach_timeout_s
+                    )));
+                }
+                Ok(out)
+            }
+            Phase::Closing | Phase::Recording | Phase::Holding => {
+                let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
+                for hand in Hand::BOTH {
+                    let m =
+                        hand_measurement(&obs.hands[hand], dt_s, representation, &self.tare[hand])?;
+                    let step = self.closers[hand].step(&m)?;
+                    self.contact_force_n[hand] = step.contact_force_n;
+                    out[hand] = HandCommand::Twist(step.twist);
+                }
+                let touching = Hand::BOTH
+                    .into_iter()
+                    .all(|h| self.closers[h].phase() == ClosingPhase::Regulating);
+                match self.phase {
+                    Phase::Closing if touching => self.enter(Phase::Recording),
+                    Phase::Closing if self.phase_s > self.closing_timeout_s => {
+                        return Ok(self.fail(format!(
+                            "no contact on both hands after {:.1} s of closing",
+                            self.closing_timeout_s
+                        )));
+                    }
+                    Phase::Recording => {
+                        self.trajectory.record(obs, representation)?;
+                        if self.phase_s >= self.skills.verification_record_s {
+                            self.enter(Phase::Holding);
+                            self.status = SkillStatus::Succeeded;
+                        }
+                    }
+                    _ => {}
+                }
+                Ok(out)
+            }
+        }
+    }
+
+    fn enter(&mut self, phase: Phase) {
+        self.phase = phase;
+        self.phase_s = 0.0;
+    }
+
+    fn fail(&mut self, reason: String) -> PerHand<HandCommand> {
+        self.status = SkillStatus::Failed(reason);
+        PerHand::new(
+            HandCommand::Twist(Twist::zero()),
+            HandCommand::Twist(Twist::zero()),
+        )
+    }
+
+    /// Where the squeeze stands.
+    pub fn status(&self) -> &SkillStatus {
+        &self.status
+    }
+
+    /// Both hands' frames recorded once both touched.
+    pub fn trajectory(&self) -> &Trajectory {
+        &self.trajectory
+    }
+
+    /// Each hand's closing direction (world, toward the object).
+    pub fn directions(&self) -> PerHand<Vector3<f64>> {
+        self.directions
+    }
+
+    /// Each hand's last measured contact force along its closing direction, N.
+    pub fn contact_force_n(&self) -> PerHand<f64> {
+        self.contact_force_n
+    }
+
+    /// The skin tare taken before closing (for the grasp that follows).
+    pub fn tare(&self) -> PerHand<Wrench> {
+        self.tare
+    }
+
+    /// Whether both hands have touched (closing turned to regulation).
+    pub fn touching(&self) -> bool {
+        matches!(self.phase, Phase::Recording | Phase::Holding)
+    }
+}

@@ -1,0 +1,192 @@
+//! The push and verification-squeeze skills on the simulated robot: a push
+//! moves a can about 5 cm and records a classifiable trajectory; a squeeze
+//! brings both palms onto a box at the 0.3 N contact threshold and records
+//! both hands.
+
+use std::path::PathBuf;
+
+use handsight_behaviors::skills::{
+    robot_orientation, PathFollower, PushSkill, SkillStatus, SkillsConfig, VerificationSqueeze,
+};
+use handsight_control::ControlConfig;
+use handsight_perception::{RepresentationConfig, WindowingConfig, CELLS};
+use handsight_robot::{Command, EePose, Hand, HandCommand, PerHand, Robot};
+use handsight_sim::{Catalogue, ObjectShape, Placement, Scene, SimConfig, SimRobot, WeightClass};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+
+const DT_S: f64 = 0.01;
+
+fn configs() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../configs")
+}
+
+fn can_scene(config: &SimConfig, weight: &str) -> Scene {
+    let catalogue = Catalogue::load(&configs().join("objects.toml")).unwrap();
+    Scene::parse(
+        &format!("[[object]]\nname = \"tomato_soup_can\"\nweight = \"{weight}\"\nposition_m = [0.25, 0.2]\n"),
+        "can.toml",
+        &catalogue,
+        config.world.workspace_bounds_m(),
+    )
+    .unwrap()
+}
+
+fn yaw(rad: f64) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_axis_angle(&Vector3::z_axis(), rad)
+}
+
+/// Steps the robot with `f` giving the command, until `f` says stop or
+/// `max_s` passes; returns the simulated time used.
+fn drive(
+    robot: &mut SimRobot,
+    max_s: f64,
+    mut f: impl FnMut(&handsight_robot::Observation) -> Option<Command>,
+) -> f64 {
+    let mut t = 0.0;
+    while t < max_s {
+        let obs = robot.observe().unwrap();
+        let Some(cmd) = f(&obs) else { break };
+        robot.command(&cmd).unwrap();
+        robot.step(DT_S).unwrap();
+        t += DT_S;
+    }
+    t
+}
+
+/// Pushes a can of `weight` 5 cm along +x with the left hand; returns the
+/// finished skill and how far the can moved.
+fn push_can(weight: &str) -> (PushSkill, f64) {
+    let config = SimConfig::with_seed(11);
+    let scene = can_scene(&config, weight);
+    let mut robot = SimRobot::new(config, &scene).unwrap();
+    let skills = SkillsConfig::default();
+    let control = ControlConfig::default();
+    let repr = RepresentationConfig::default();
+    // To 5 mm short of the can's face, palm forward (planner yaw 0).
+    let face_x = 0.25 - 0.0335;
+    let start = Isometry3::from_parts(
+        Translation3::new(face_x - 0.015 - 0.005, 0.2, 0.065),
+        robot_orientation(&yaw(0.0)),
+    );
+    let mut path = PathFollower::new(vec![start], skills.transit_speed_m_per_s);
+    drive(&mut robot, 6.0, |obs| {
+        let twist = path.step(&obs.hands.left.pose, &skills);
+        let mut c = Command::hold();
+        c.hands.left = HandCommand::Twist(twist);
+        (!path.is_done()).then_some(c)
+    });
+    assert!(path.is_done(), "the hand did not reach the can");
+    let can_before = robot.ground_truth().objects[0].pose.translation.x;
+    let mut push = PushSkill::new(Hand::Left, Vector3::x(), &control.push, &skills).unwrap();
+    let used = drive(&mut robot, 10.0, |obs| {
+        let cmd = push.step(obs, DT_S, &repr).unwrap();
+        let mut c = Command::hold();
+        c.hands.left = cmd;
+        (!push.status().is_finished()).then_some(c)
+    });
+    assert_eq!(push.status(), &SkillStatus::Succeeded, "after {used} s");
+    let moved = robot.ground_truth().objects[0].pose.translation.x - can_before;
+    let frames = push.trajectory().frames().len();
+    eprintln!(
+        "push {weight}: {used:.2} s, can moved {moved:.4} m, {frames} frames, peak {:.2} N, blocked {}",
+        push.peak_contact_force_n(),
+        push.blocked()
+    );
+    let windows = WindowingConfig::default().count(frames);
+    assert!(windows >= 2, "{frames} frames give {windows} windows");
+    let mask = push.trajectory().hand_mask();
+    assert!(mask[..CELLS / 2].iter().all(|m| *m) && mask[CELLS / 2..].iter().all(|m| !*m));
+    assert_eq!(push.trajectory().hands(), vec![Hand::Left]);
+    assert!(push.peak_contact_force_n() < control.push.force_limit_n);
+    (push, moved)
+}
+
+#[test]
+fn a_push_moves_a_light_can_about_5cm_and_records_a_classifiable_trajectory() {
+    let (push, moved) = push_can("light");
+    assert!(moved > 0.025 && moved < 0.06, "can moved {moved} m");
+    assert!(!push.blocked());
+    assert!(push.peak_contact_force_n() > 0.1);
+}
+
+#[test]
+fn a_heavy_can_holds_the_force_limited_push_back_and_the_push_still_ends() {
+    // The blocked-push force D_x * v (60 N s/m * 2.5 cm/s = 1.5 N) is less
+    // than table friction on 349 g: the hand stops, the push ends on time.
+    let (push, moved) = push_can("heavy");
+    assert!(push.blocked());
+    assert!(moved.abs() < 0.01, "can moved {moved} m");
+    assert!(push.peak_contact_force_n() > 1.0);
+}
+
+#[test]
+fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands() {
+    let config = SimConfig::with_seed(12);
+    let half_width = 0.04;
+    let scene = Scene {
+        placements: vec![Placement {
+            name: "test_box".into(),
+            weight: WeightClass::Medium,
+            mass_kg: 0.2,
+            shape: ObjectShape::Box {
+                size_m: [0.08, 2.0 * half_width, 0.1],
+            },
+            friction: 0.5,
+            position_m: [0.3, 0.0],
+            yaw_rad: 0.0,
+        }],
+    };
+    let mut robot = SimRobot::new(config, &scene).unwrap();
+    let skills = SkillsConfig::default();
+    let control = ControlConfig::default();
+    let repr = RepresentationConfig::default();
+    let gap = half_width + 0.015 + skills.pre_touch_gap_m;
+    // Left palm faces -y (planner yaw -90 degrees), right faces +y.
+    let left_q = robot_orientation(&yaw(-std::f64::consts::FRAC_PI_2));
+    let right_q = robot_orientation(&yaw(std::f64::consts::FRAC_PI_2));
+    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
+    let obs = robot.observe().unwrap();
+    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
+    let paths = PerHand::new(
+        vec![at(gap + 0.05, left_q), at(gap, left_q)],
+        vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
+    );
+    let mut squeeze = VerificationSqueeze::new(
+        paths,
+        PerHand::new(-Vector3::y(), Vector3::y()),
+        &control.grasp_closing,
+        &skills,
+        start,
+    )
+    .unwrap();
+    let used = drive(&mut robot, 30.0, |obs| {
+        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
+        (!squeeze.status().is_finished()).then_some(Command {
+            hands: cmd,
+            gripper_width_m: None,
+        })
+    });
+    assert_eq!(squeeze.status(), &SkillStatus::Succeeded, "after {used} s");
+    let frames = squeeze.trajectory().frames().len();
+    let f = squeeze.contact_force_n();
+    eprintln!(
+        "squeeze: {used:.2} s, {frames} frames, contact {:.3} / {:.3} N",
+        f.left, f.right
+    );
+    assert!(WindowingConfig::default().count(frames) >= 1);
+    assert!(squeeze.trajectory().hand_mask().iter().all(|m| *m));
+    assert_eq!(squeeze.trajectory().hands(), vec![Hand::Left, Hand::Right]);
+    // Both palms press, gently: around the 0.3 N threshold, far below the limit.
+    for hand in Hand::BOTH {
+        assert!(
+            f[hand] > 0.1 && f[hand] < 3.0,
+            "{hand:?} presses {} N",
+            f[hand]
+        );
+    }
+    // Squeezing gently does not shove the box off its place.
+    let moved =
+        robot.ground_truth().objects[0].pose.translation.vector - Vector3::new(0.3, 0.0, 0.05);
+    assert!(moved.xy().norm() < 0.02, "box moved {moved:?}");
+    let _ = EePose::identity();
+}
