@@ -7,6 +7,7 @@ use clap::{Parser, Subcommand};
 mod forces;
 mod replay_command;
 mod sim_command;
+mod sim_node_command;
 mod tree_command;
 // Mission run and campaign (until `Mission` lands they are not wired).
 #[allow(dead_code, unused_imports)]
@@ -40,6 +41,8 @@ enum Command {
     /// The simulated robot: draw a scene.
     #[command(subcommand)]
     Sim(sim_command::SimCommand),
+    /// The simulator as a ROS 2 robot node (wall-clock, sensors at 100 Hz).
+    SimNode(sim_node_command::SimNodeArgs),
 }
 
 fn main() -> ExitCode {
@@ -49,5 +52,6 @@ fn main() -> ExitCode {
         Command::Forces(args) => forces::run(args),
         Command::Replay(args) => replay_command::run(args),
         Command::Sim(command) => sim_command::run(command),
+        Command::SimNode(args) => sim_node_command::run(args),
     }
 }
