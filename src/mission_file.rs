@@ -37,6 +37,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{anyhow, bail, Context};
 use handsight_behaviors::mission::{MissionSpec, RuntimeConfig, SafetyLimits};
+use handsight_bridge::ros2::Ros2Config;
 use handsight_control::ControlConfig;
 use handsight_perception::{
     CalibratedConfig, ClassifierKind, FusionRule, Label, PerceptionConfig, WeightClass,
@@ -77,7 +78,7 @@ struct MissionFile {
     configs: ConfigPaths,
     #[serde(default)]
     campaign: CampaignSettings,
-    ros2: Option<toml::Table>,
+    ros2: Option<Ros2Config>,
 }
 
 fn max_confidence() -> FusionRule {
@@ -215,8 +216,8 @@ pub struct LoadedMission {
     pub output_dir: PathBuf,
     /// Campaign scene drawing.
     pub campaign: CampaignSettings,
-    /// The `[ros2]` table, for the ROS 2 robot.
-    pub ros2: Option<toml::Table>,
+    /// The `[ros2]` table, for the ROS 2 robot (`--robot ros2`).
+    pub ros2: Option<Ros2Config>,
 }
 
 /// 1-based line of byte `offset` in `text`.
@@ -349,6 +350,9 @@ impl LoadedMission {
         };
 
         file.limits.validate().map_err(|e| anyhow!("{p}: {e}"))?;
+        if let Some(r) = &file.ros2 {
+            r.validate().map_err(|e| anyhow!("{p}: {e}"))?;
+        }
         file.runtime.validate().map_err(|e| anyhow!("{p}: {e}"))?;
         let c = &file.campaign;
         if !(RANDOM_OBJECTS.contains(&c.objects[0])
@@ -684,6 +688,12 @@ mod tests {
         )
         .unwrap_err();
         assert!(format!("{e:#}").contains("tree = nowhere.xml: no such file"));
+        let e = parse(&format!("{TARGET}{RANDOM}[ros2]\ndomain_id = 500\n")).unwrap_err();
+        assert!(format!("{e:#}").contains("ros2.domain_id"), "{e:#}");
+        let e = parse(&format!("{TARGET}{RANDOM}[ros2]\nspeed = 1\n")).unwrap_err();
+        assert!(format!("{e:#}").contains("unknown field `speed`"), "{e:#}");
+        let m = parse(&format!("{TARGET}{RANDOM}[ros2]\ndomain_id = 7\n")).unwrap();
+        assert_eq!(m.ros2.map(|r| r.domain_id), Some(Some(7)));
     }
 
     #[test]
