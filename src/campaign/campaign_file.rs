@@ -122,3 +122,85 @@ pub fn merge(parts: Vec<(String, CampaignFile)>) -> anyhow::Result<CampaignFile>
     merged.summarise();
     Ok(merged)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::campaign::fixtures::report;
+    use handsight_behaviors::mission::MissionOutcome;
+
+    fn shard(k: usize, n: usize, runs: usize) -> CampaignFile {
+        let missions = (0..runs)
+            .filter(|i| i % n == k - 1)
+            .map(|i| CampaignRun {
+                index: i,
+                seed: 100 + i as u64,
+                objects: 3,
+                target_present: i % 2 == 0,
+                report: (i != 3).then(|| {
+                    report(
+                        if i % 2 == 0 {
+                            MissionOutcome::Retrieved
+                        } else {
+                            MissionOutcome::NotFound
+                        },
+                        i % 2 == 0,
+                        vec![],
+                        vec![],
+                        10.0 * i as f64,
+                        0.995,
+                    )
+                }),
+                error: (i == 3).then(|| "scatter failed".to_string()),
+            })
+            .collect();
+        let mut f = CampaignFile {
+            mission: "m".into(),
+            seed: 5,
+            runs,
+            shards: vec![[k, n]],
+            command: format!("handsight campaign m.toml --shard {k}/{n}"),
+            missions,
+            summary: CampaignSummary::default(),
+        };
+        f.summarise();
+        f
+    }
+
+    #[test]
+    fn shards_merge_into_the_whole_campaign() {
+        let whole = shard(1, 1, 7);
+        let parts = vec![
+            ("b".to_string(), shard(2, 2, 7)),
+            ("a".to_string(), shard(1, 2, 7)),
+        ];
+        let dir = std::env::temp_dir().join(format!("handsight-merge-{}", std::process::id()));
+        let (a, b) = (dir.join("a"), dir.join("b"));
+        parts[1].1.save(&a).unwrap();
+        parts[0].1.save(&b).unwrap();
+        let loaded = vec![
+            ("a".to_string(), CampaignFile::load(&a).unwrap()),
+            ("b".to_string(), CampaignFile::load(&b).unwrap()),
+        ];
+        assert_eq!(loaded[0].1, parts[1].1, "campaign.json round trip");
+        let merged = merge(loaded).unwrap();
+        assert_eq!(merged.shards, vec![[1, 2], [2, 2]]);
+        assert_eq!(merged.missions, whole.missions);
+        assert_eq!(merged.summary, whole.summary);
+        assert_eq!(merged.summary.runs, 6);
+        assert_eq!(merged.summary.errors, 1);
+        // Shards of another campaign, or a mission that differs, are refused.
+        let mut other = shard(2, 2, 7);
+        other.seed = 6;
+        let e = merge(vec![("a".into(), shard(1, 2, 7)), ("o".into(), other)]).unwrap_err();
+        assert!(
+            e.to_string().contains("shards of different campaigns"),
+            "{e}"
+        );
+        let mut changed = shard(1, 2, 7);
+        changed.missions[0].seed = 1;
+        let e = merge(vec![("a".into(), shard(1, 2, 7)), ("c".into(), changed)]).unwrap_err();
+        assert!(e.to_string().contains("mission 0 differs"), "{e}");
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}
