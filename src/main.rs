@@ -5,6 +5,9 @@ use std::process::ExitCode;
 use clap::{Parser, Subcommand};
 
 mod forces;
+// MissionRecording is written by `handsight run` once the runtime is wired.
+#[allow(dead_code, unused_imports)]
+mod recording;
 mod replay_command;
 mod sim_command;
 mod sim_node_command;

@@ -1,7 +1,9 @@
 //! `handsight replay FILE.mcap`: summarise a recording (topics, counts,
 //! duration, mission outcome) and, for a damaged file, say where reading
-//! stopped. `--write-sample OUT.mcap` writes a synthetic recording of every
-//! topic type instead, for checking readers.
+//! stopped. `--rerun-perception` feeds the recorded observations back
+//! through perception and the learned classifier and checks the recorded
+//! beliefs are reproduced. `--write-sample OUT.mcap` writes a synthetic
+//! recording of every topic type instead, for checking readers.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -9,13 +11,26 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use handsight_bridge::mcap::sample::write_sample_mission;
-use handsight_bridge::mcap::{summarize, Recorder, RecorderOptions};
+use handsight_bridge::mcap::{summarize, Recorder, RecorderOptions, RecordingReader};
+
+use crate::recording::rerun_perception::{
+    classifier_for, rerun_beliefs, RerunReport, CONFIDENCE_TOLERANCE,
+};
+use crate::recording::RecordingMetadata;
 
 /// Arguments of `handsight replay`.
 #[derive(Args)]
 pub struct ReplayArgs {
     /// The recording to summarise (or to write, with --write-sample).
     file: PathBuf,
+    /// Recompute every recorded belief from the recorded frames with the
+    /// learned classifier and report each difference (exit status 1 if any).
+    #[arg(long)]
+    rerun_perception: bool,
+    /// With --rerun-perception: the model directory to use instead of the
+    /// one the recording names.
+    #[arg(long, value_name = "DIR")]
+    model: Option<PathBuf>,
     /// Write a synthetic recording of every topic type to FILE instead of
     /// reading it.
     #[arg(long)]
@@ -26,7 +41,9 @@ pub struct ReplayArgs {
 }
 
 /// Prints the summary. Exit status 0 for a whole recording, 2 for one read
-/// up to damage (the summary is still printed), 1 when it cannot be opened.
+/// up to damage (the summary is still printed), 1 when it cannot be opened
+/// or, with `--rerun-perception`, when a belief is not reproduced or
+/// cannot be recomputed.
 pub fn run(args: ReplayArgs) -> ExitCode {
     if args.write_sample {
         return match write_sample(&args) {
@@ -34,6 +51,15 @@ pub fn run(args: ReplayArgs) -> ExitCode {
                 println!("wrote {count} messages to {}", args.file.display());
                 ExitCode::SUCCESS
             }
+            Err(error) => {
+                eprintln!("error: {error:#}");
+                ExitCode::FAILURE
+            }
+        };
+    }
+    if args.rerun_perception {
+        return match rerun(&args) {
+            Ok(report) => rerun_exit(&args, &report),
             Err(error) => {
                 eprintln!("error: {error:#}");
                 ExitCode::FAILURE
@@ -53,6 +79,51 @@ pub fn run(args: ReplayArgs) -> ExitCode {
             eprintln!("error: {error}");
             ExitCode::FAILURE
         }
+    }
+}
+
+fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
+    let file = args.file.display().to_string();
+    // The configuration record is at the start, the result record (which
+    // names the classifier) at the end: a first pass reads the records,
+    // streaming, without decoding a message.
+    let mut probe = RecordingReader::open(&args.file)?;
+    for _ in probe.by_ref() {}
+    let metadata =
+        RecordingMetadata::from_records(probe.metadata(), &file).map_err(|e| {
+            match probe.stop() {
+                Some(stop) => e.context(format!("{file}: {stop}")),
+                None => e,
+            }
+        })?;
+    let mut classifier = classifier_for(&metadata, args.model.as_deref(), &file)?;
+    let mut reader = RecordingReader::open(&args.file)?;
+    rerun_beliefs(&mut reader, &metadata.perception, &mut classifier)
+        .with_context(|| format!("re-running the perception of {file}"))
+}
+
+fn rerun_exit(args: &ReplayArgs, report: &RerunReport) -> ExitCode {
+    let file = args.file.display();
+    for check in &report.checks {
+        println!("{file}: {check}");
+    }
+    if let Some(stop) = &report.stop {
+        println!("{file}: {stop}; the beliefs before it were checked");
+    }
+    let differing = report.differing();
+    println!(
+        "{file}: {} of {} beliefs reproduced from {} recorded frames (decisions and window \
+         counts exact, confidences within {CONFIDENCE_TOLERANCE})",
+        report.checks.len() - differing,
+        report.checks.len(),
+        report.frames
+    );
+    if differing > 0 {
+        ExitCode::FAILURE
+    } else if report.stop.is_some() {
+        ExitCode::from(2)
+    } else {
+        ExitCode::SUCCESS
     }
 }
 
