@@ -227,3 +227,34 @@ fn a_malformed_skin_frame_names_topic_time_and_field() {
     );
     assert!(text.contains("129 entries, expected 132"), "{text}");
 }
+
+#[test]
+fn one_input_gives_one_file_bit_for_bit() {
+    let (_, first) = record(30, 8 * 1024);
+    let (_, second) = record(30, 8 * 1024);
+    assert_eq!(first, second);
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+
+    /// Cut anywhere: no panic, and what is read is a prefix of what was
+    /// written, frame for frame.
+    #[test]
+    fn a_cut_anywhere_reads_a_prefix_of_whole_frames(cut_share in 0.0f64..1.0) {
+        let (written, bytes) = RECORDING.with(|r| r.clone());
+        let cut = (cut_share * bytes.len() as f64) as usize;
+        let mut reader = ObservationReader::new(RecordingReader::from_bytes(&bytes[..cut]));
+        let mut read = 0;
+        for (back, obs) in reader.by_ref().zip(&written) {
+            proptest::prop_assert_eq!(&back.unwrap(), &as_recorded(obs));
+            read += 1;
+        }
+        proptest::prop_assert!(read <= written.len());
+        proptest::prop_assert!(reader.stop().is_some() || read == written.len());
+    }
+}
+
+thread_local! {
+    static RECORDING: (Vec<Observation>, Vec<u8>) = record(40, 8 * 1024);
+}
