@@ -1,7 +1,12 @@
 #!/usr/bin/env python3
 """Decode every message of an MCAP recording with two independent readers.
 
-Usage: tools/verify_mcap.py FILE.mcap [FILE.mcap ...]
+Usage: tools/verify_mcap.py [--mission] FILE.mcap [FILE.mcap ...]
+
+With --mission, each file must also be a mission's recording: the
+`handsight.mission_config` metadata record (with the mission file's text and
+the perception configuration), every robot-boundary topic, and exactly one
+/mission/outcome message.
 
 The readers are the PyPI packages `mcap` with `mcap-ros2-support` (what
 Foxglove uses) and `rosbags` (which refuses any profile but `ros2`, as
@@ -81,6 +86,35 @@ def decode_with_mcap(path: Path) -> dict:
     return counts
 
 
+MISSION_TOPICS = [
+    "/tf",
+    *(f"/{hand}/{leaf}" for hand in ("left", "right") for leaf in (
+        "ee_pose", "velocity", "wrench", "skin/raw", "skin/cell_poses", "cmd_twist",
+        "skin/cloud", "virtual_wrench/force", "virtual_wrench/proximity")),
+    "/mission/outcome",
+]
+
+
+def check_mission(path: Path, by_topic: dict) -> None:
+    """A mission recording's metadata and topics."""
+    from mcap.reader import make_reader
+
+    with path.open("rb") as stream:
+        reader = make_reader(stream)
+        metadata = {m.name: m.metadata for m in reader.iter_metadata()}
+    config = metadata.get("handsight.mission_config")
+    if config is None:
+        raise SystemExit(f"{path}: no handsight.mission_config metadata record")
+    for key in ("mission", "mission_toml", "perception_toml", "class_names"):
+        if not config.get(key):
+            raise SystemExit(f"{path}: handsight.mission_config has no {key!r}")
+    for topic in MISSION_TOPICS:
+        if not by_topic.get(topic):
+            raise SystemExit(f"{path}: no message on {topic}")
+    if len(by_topic["/mission/outcome"]) != 1:
+        raise SystemExit(f"{path}: {len(by_topic['/mission/outcome'])} /mission/outcome messages, expected 1")
+
+
 def decode_with_rosbags(path: Path) -> dict:
     from rosbags.highlevel import AnyReader
     from rosbags.typesys import Stores, get_typestore
@@ -100,10 +134,12 @@ def decode_with_rosbags(path: Path) -> dict:
 
 
 def main(argv: list[str]) -> int:
-    if len(argv) < 2:
+    mission = "--mission" in argv[1:]
+    names = [a for a in argv[1:] if a != "--mission"]
+    if not names:
         print(__doc__, file=sys.stderr)
         return 2
-    for name in argv[1:]:
+    for name in names:
         path = Path(name)
         by_mcap = decode_with_mcap(path)
         by_rosbags = decode_with_rosbags(path)
@@ -117,6 +153,8 @@ def main(argv: list[str]) -> int:
             if sorted(a) != sorted(b):
                 print(f"{path}: {topic}: the readers decoded different values", file=sys.stderr)
                 return 1
+        if mission:
+            check_mission(path, by_mcap)
         total = sum(len(v) for v in by_mcap.values())
         print(
             f"{path}: {total} messages on {len(by_mcap)} topics decoded by mcap-ros2-support"
