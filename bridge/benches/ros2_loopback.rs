@@ -81,6 +81,67 @@ fn report(what: &str, mut v: Vec<f64>) {
     );
 }
 
+/// Publishes 200 twist commands 20 ms apart and returns, for each, the
+/// time from its stamp to its arrival at a separate DDS participant.
+fn command_transport_ms(robot: &mut Ros2Robot) -> Vec<f64> {
+    use handsight_bridge::mcap::msgs::geometry_msgs::TwistStamped;
+    use handsight_bridge::ros2::{command_qos, type_name, wall_stamp_ns};
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::Arc;
+
+    let c = config();
+    let done = Arc::new(AtomicBool::new(false));
+    let (ready_tx, ready_rx) = std::sync::mpsc::channel();
+    let flag = done.clone();
+    let listener = std::thread::spawn(move || {
+        let context = ros2_client::Context::with_options(
+            ros2_client::ContextOptions::new().domain_id(c.domain_id.unwrap_or(0)),
+        )
+        .unwrap();
+        let mut node = context
+            .new_node(
+                ros2_client::NodeName::new("/", "bench_listener").unwrap(),
+                ros2_client::NodeOptions::new().enable_rosout(false),
+            )
+            .unwrap();
+        let qos = command_qos(10);
+        let topic = node
+            .create_topic(
+                &ros2_client::Name::parse(&c.hands.left.cmd_twist_topic).unwrap(),
+                type_name::<TwistStamped>(),
+                &qos,
+            )
+            .unwrap();
+        let sub = node
+            .create_subscription::<TwistStamped>(&topic, Some(qos))
+            .unwrap();
+        ready_tx.send(()).unwrap();
+        let mut out = Vec::new();
+        while !flag.load(Ordering::Relaxed) {
+            while let Ok(Some((m, _))) = sub.take() {
+                if m.twist.linear.z != 0.0 {
+                    out.push((wall_stamp_ns() as f64 - m.header.stamp.as_nanos() as f64) / 1e6);
+                }
+            }
+            std::thread::sleep(Duration::from_micros(100));
+        }
+        out
+    });
+    ready_rx.recv().unwrap();
+    std::thread::sleep(Duration::from_secs(2)); // discovery
+    let mut cmd = Command::hold();
+    for _ in 0..200 {
+        cmd.hands.left =
+            HandCommand::Twist(Twist::new(Vector3::new(0.0, 0.0, 1e-6), Vector3::zeros()));
+        robot.command(&cmd).unwrap();
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    robot.command(&Command::hold()).unwrap();
+    std::thread::sleep(Duration::from_millis(100));
+    done.store(true, Ordering::Relaxed);
+    listener.join().unwrap()
+}
+
 struct Node(Child);
 
 impl Drop for Node {
@@ -129,7 +190,12 @@ fn main() {
     let mut latencies = Vec::new();
     for trial in 0..200 {
         robot.command(&Command::hold()).unwrap();
-        std::thread::sleep(Duration::from_millis(40));
+        // Each trial starts right after motion was seen, i.e. just after
+        // the robot's cycle: a trial-dependent wait sweeps the phase of the
+        // command against the robot's 10 ms cycle over the whole period,
+        // as an unsynchronised mission meets it.
+        let phase_us = (trial as u64 * 3_700) % 10_000;
+        std::thread::sleep(Duration::from_millis(40) + Duration::from_micros(phase_us));
         let p0 = robot.observe().unwrap().hands.left.pose.position_m;
         let sign = if trial % 2 == 0 { 1.0 } else { -1.0 };
         let mut cmd = Command::hold();
@@ -154,7 +220,14 @@ fn main() {
     robot.command(&Command::hold()).unwrap();
     report("command -> observed motion", latencies);
 
+    // 2b. Command transport alone: a second participant in this process
+    //     takes the reliable twist commands, polling every 0.1 ms.
+    let transport = command_transport_ms(&mut robot);
+    report("command publish -> taken by another participant", transport);
+
     // 3. CPU at 100 Hz, both hands: observe, command both hands, step.
+    //    What queued while nobody observed is taken first, unrecorded.
+    robot.observe().expect("fresh");
     robot.record_sensor_latencies();
     let seconds = 20.0;
     let (mine0, node0) = (cpu_s("self"), cpu_s(&node_pid));
@@ -163,7 +236,11 @@ fn main() {
     let mut k = 0u64;
     while t0.elapsed().as_secs_f64() < seconds {
         robot.observe().expect("fresh");
-        let s = if (k / 50).is_multiple_of(2) { 0.02 } else { -0.02 };
+        let s = if (k / 50).is_multiple_of(2) {
+            0.02
+        } else {
+            -0.02
+        };
         let t = Twist::new(Vector3::new(s, 0.0, 0.0), Vector3::zeros());
         cmd.hands.left = HandCommand::Twist(t);
         cmd.hands.right = HandCommand::Twist(t);
