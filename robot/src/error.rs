@@ -40,7 +40,7 @@ pub enum RobotError {
     /// allowed age (or none ever came), so nothing may act on it; the
     /// caller must bring the robot to a safe stop.
     #[error(
-        "sensor `{what}` is stale: newest sample {age_ms:.0} ms old, allowed {max_age_ms:.0} ms"
+        "sensor `{what}` is stale: newest sample {age_ms:.1} ms old, allowed {max_age_ms:.1} ms"
     )]
     Stale {
         /// Which stream, e.g. the topic `/left/wrench`.
