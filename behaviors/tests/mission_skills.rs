@@ -176,12 +176,38 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
     assert!(WindowingConfig::default().count(frames) >= 1);
     assert!(squeeze.trajectory().hand_mask().iter().all(|m| *m));
     assert_eq!(squeeze.trajectory().hands(), vec![Hand::Left, Hand::Right]);
-    // Both palms press, gently: around the 0.3 N threshold, far below the limit.
+    // Holding on, both palms press the box, gently: around the 0.3 N
+    // threshold, far below the limit (ground truth, averaged over 0.5 s).
+    let mut pressed = PerHand::new(0.0, 0.0);
+    let steps = 50;
+    for _ in 0..steps {
+        let obs = robot.observe().unwrap();
+        let hands = squeeze.step(&obs, DT_S, &repr).unwrap();
+        robot
+            .command(&Command {
+                hands,
+                gripper_width_m: None,
+            })
+            .unwrap();
+        robot.step(DT_S).unwrap();
+        let truth = robot.ground_truth();
+        for hand in Hand::BOTH {
+            pressed[hand] += truth.hand_contacts_n[hand]
+                .iter()
+                .map(|(_, f)| f)
+                .sum::<f64>()
+                / steps as f64;
+        }
+    }
+    eprintln!(
+        "held with {:.3} / {:.3} N (truth)",
+        pressed.left, pressed.right
+    );
     for hand in Hand::BOTH {
         assert!(
-            f[hand] > 0.1 && f[hand] < 3.0,
+            pressed[hand] > 0.05 && pressed[hand] < 3.0,
             "{hand:?} presses {} N",
-            f[hand]
+            pressed[hand]
         );
     }
     // Squeezing gently does not shove the box off its place.

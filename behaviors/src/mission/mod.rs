@@ -2,21 +2,40 @@
 //! ([`MissionSpec`]), what each 100 Hz cycle exposes to recorders
 //! ([`CycleRecord`]) and what a run reports ([`MissionReport`]).
 //!
-//! The runtime that owns the robot, the perception pipeline, the voxel map,
-//! the skills and the tree, and steps them once per cycle, lives beside
-//! these types.
+//! [`Mission`] is the runtime: it owns the robot, the classifier, the
+//! tree and the [`MissionWorld`] it shares with the task nodes, and steps
+//! them once per cycle.
 
+mod classifier;
+mod contact_state;
 mod cycle;
 mod error;
+mod perceive;
 mod report;
+mod report_builder;
+mod runtime;
 mod runtime_config;
+mod safety;
+mod skin_baseline;
 mod spec;
+mod stepping;
+mod world;
 
+pub use classifier::{MissionClassifier, TruthSource, TRUTH_RADIUS_M};
+pub use contact_state::{belief_posterior, Belief, ContactState, PushRecord, MAX_CONTACT_POINTS};
 pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, MissionPhase};
 pub use error::MissionError;
 pub use report::{
     ClassName, ContactReport, GroundTruthScore, Identification, LabelConfidence, MissionOutcome,
     MissionReport, PerArm, PushReport,
 };
+pub use report_builder::{class_name, policy_name};
+pub use runtime::Mission;
 pub use runtime_config::RuntimeConfig;
+pub use safety::{check_limits, Peaks};
+pub use skin_baseline::SkinBaseline;
 pub use spec::{MissionSpec, SafetyLimits};
+pub use world::{
+    arm_of, ArmSlot, ArmTask, ArmTaskKind, BimanualKind, BimanualTask, MissionHandle, MissionWorld,
+    MISSION_HANDLE_KEY,
+};

@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::skills::SkillsConfig;
+
 /// Task-layer parameters, from paper 003 where it gives them.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -16,6 +18,20 @@ pub struct RuntimeConfig {
     pub max_repushes: u32,
     /// The voxel map is exposed for recording every this many cycles.
     pub map_period_cycles: u32,
+    /// Contact points this close above the table are the table, not an
+    /// object (the fingertips' proximity sees the table while sweeping), m.
+    pub table_contact_band_m: f64,
+    /// A sweeping hand also stops for an object when its contact cells
+    /// feel this much force together, N, however few they are (a can met
+    /// with the back of the hand touches two or three cells; the paper's
+    /// cell-count rule alone would let the hand drag it along).
+    pub encounter_force_n: f64,
+    /// ... or when fresh contact (any number of cells) has lasted this
+    /// long, s: proximity contact on two or three cells that persists is an
+    /// object the hand is pushing along.
+    pub encounter_persist_s: f64,
+    /// The skills' speeds, gains, tolerances and durations.
+    pub skills: SkillsConfig,
 }
 
 impl Default for RuntimeConfig {
@@ -25,6 +41,10 @@ impl Default for RuntimeConfig {
             confidence_threshold: 0.9,
             max_repushes: 3,
             map_period_cycles: 10,
+            table_contact_band_m: 0.012,
+            encounter_force_n: 0.3,
+            encounter_persist_s: 0.2,
+            skills: SkillsConfig::default(),
         }
     }
 }
@@ -56,6 +76,31 @@ impl RuntimeConfig {
         if self.map_period_cycles == 0 {
             return Err("runtime.map_period_cycles = 0: must be >= 1".to_string());
         }
-        Ok(())
+        if !(self.table_contact_band_m.is_finite()
+            && (0.0..=0.1).contains(&self.table_contact_band_m))
+        {
+            return Err(format!(
+                "runtime.table_contact_band_m = {}: must be in [0, 0.1]",
+                self.table_contact_band_m
+            ));
+        }
+        if !(self.encounter_force_n.is_finite()
+            && self.encounter_force_n > 0.0
+            && self.encounter_force_n <= 20.0)
+        {
+            return Err(format!(
+                "runtime.encounter_force_n = {}: must be in (0, 20]",
+                self.encounter_force_n
+            ));
+        }
+        if !(self.encounter_persist_s.is_finite()
+            && (0.0..=10.0).contains(&self.encounter_persist_s))
+        {
+            return Err(format!(
+                "runtime.encounter_persist_s = {}: must be in [0, 10]",
+                self.encounter_persist_s
+            ));
+        }
+        self.skills.validate().map_err(|e| e.to_string())
     }
 }

@@ -101,7 +101,13 @@ impl GraspLiftHold {
         };
         let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
         for hand in Hand::BOTH {
-            let m = hand_measurement(&obs.hands[hand], dt_s, representation, &self.tare[hand])?;
+            let m = hand_measurement(
+                &obs.hands[hand],
+                dt_s,
+                representation,
+                self.skills.skin_deadband_n,
+                &self.tare[hand],
+            )?;
             let step = self.closers[hand].step(&m)?;
             self.contact_force_n[hand] = step.contact_force_n;
             let mut twist = step.twist;

@@ -17,12 +17,26 @@ use crate::mission::MissionError;
 /// -planner z (fingers down), robot y = planner y, robot z = planner x
 /// (palm normal).
 pub fn robot_orientation(planner: &UnitQuaternion<f64>) -> UnitQuaternion<f64> {
-    let fixed = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[
-        Vector3::new(0.0, 0.0, -1.0),
-        Vector3::new(0.0, 1.0, 0.0),
-        Vector3::new(1.0, 0.0, 0.0),
-    ]));
-    planner * UnitQuaternion::from_rotation_matrix(&fixed)
+    planner * planner_from_robot()
+}
+
+fn planner_from_robot() -> UnitQuaternion<f64> {
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(
+        &[
+            Vector3::new(0.0, 0.0, -1.0),
+            Vector3::new(0.0, 1.0, 0.0),
+            Vector3::new(1.0, 0.0, 0.0),
+        ],
+    )))
+}
+
+/// The planner hand pose for a robot hand pose (same centre): the inverse
+/// of [`robot_pose`].
+pub fn planner_pose(robot: &Isometry3<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        robot.translation,
+        robot.rotation * planner_from_robot().inverse(),
+    )
 }
 
 /// The robot hand pose for a planner hand pose (same centre).
@@ -43,28 +57,42 @@ pub fn palm_normal(hand: &HandObservation) -> Vector3<f64> {
 /// feels pointing into the hand. The skin wrench is therefore negated here.
 /// `tare` (from [`skin_tare`] with the hand free) is subtracted: the skin's
 /// per-cell offsets sum to a few tenths of a newton over 44 cells, as much
-/// as the 0.3 N contact threshold.
+/// as the 0.3 N contact threshold. Cells reading less than `deadband_n`
+/// count as untouched, so that the noise of 44 cells does not add up to a
+/// contact either.
 pub fn hand_measurement(
     hand: &HandObservation,
     dt_s: f64,
     representation: &RepresentationConfig,
+    deadband_n: f64,
     tare: &Wrench,
 ) -> Result<HandMeasurement, MissionError> {
     Ok(HandMeasurement {
         dt_s,
         wrist_wrench: Some(hand.wrist_wrench),
-        skin_wrench: Some(skin_tare(hand, representation)? - *tare),
+        skin_wrench: Some(skin_tare(hand, representation, deadband_n)? - *tare),
         world_from_hand: hand.pose.orientation,
     })
 }
 
-/// The skin's external wrench on the hand (hand frame) as read now: taken
-/// with the hand free, it is the tare that [`hand_measurement`] subtracts.
+/// The skin's external wrench on the hand (hand frame) as read now, cells
+/// below `deadband_n` left out: taken with the hand free, it is the tare
+/// that [`hand_measurement`] subtracts.
 pub fn skin_tare(
     hand: &HandObservation,
     representation: &RepresentationConfig,
+    deadband_n: f64,
 ) -> Result<Wrench, MissionError> {
-    Ok(-skin_wrenches(hand, representation)?.force)
+    if deadband_n <= 0.0 {
+        return Ok(-skin_wrenches(hand, representation)?.force);
+    }
+    let mut gated = hand.clone();
+    for c in gated.skin.cells.iter_mut() {
+        if c.total_force_n().abs() < deadband_n {
+            c.forces_n = [0.0; 3];
+        }
+    }
+    Ok(-skin_wrenches(&gated, representation)?.force)
 }
 
 #[cfg(test)]
@@ -81,5 +109,11 @@ mod tests {
             std::f64::consts::FRAC_PI_2,
         ));
         assert!((yawed * Vector3::z() - Vector3::y()).norm() < 1e-12);
+        let p = Isometry3::from_parts(
+            Vector3::new(0.1, 0.2, 0.3).into(),
+            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.7),
+        );
+        let back = planner_pose(&robot_pose(&p));
+        assert!((back.to_homogeneous() - p.to_homogeneous()).norm() < 1e-12);
     }
 }

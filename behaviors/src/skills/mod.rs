@@ -15,9 +15,11 @@ mod squeeze;
 mod trajectory;
 
 pub use grasp_lift::GraspLiftHold;
-pub use hand_frames::{hand_measurement, palm_normal, robot_orientation, robot_pose, skin_tare};
+pub use hand_frames::{
+    hand_measurement, palm_normal, planner_pose, robot_orientation, robot_pose, skin_tare,
+};
 pub use path_following::PathFollower;
-pub use pose_tracking::{distance_m, track_pose};
+pub use pose_tracking::{distance_m, move_through, track_pose};
 pub use push::PushSkill;
 pub use safe_stop::safe_stop;
 pub use skill_status::SkillStatus;

@@ -5,7 +5,7 @@
 use handsight_robot::{EePose, Twist};
 use nalgebra::Isometry3;
 
-use super::pose_tracking::{distance_m, track_pose};
+use super::pose_tracking::{distance_m, move_through, track_pose};
 use super::SkillsConfig;
 
 /// A path of robot-frame hand poses and how far along it the hand is.
@@ -40,6 +40,11 @@ impl PathFollower {
             if distance_m(pose, w) < tolerance {
                 self.cursor += 1;
                 continue;
+            }
+            // Through intermediate waypoints at full speed; slow down
+            // proportionally only onto the last.
+            if !last {
+                return move_through(pose, w, cfg.rotation_gain_per_s, self.speed_m_per_s);
             }
             return track_pose(
                 pose,

@@ -27,6 +27,26 @@ pub fn track_pose(
     Twist::new(v, w)
 }
 
+/// The twist that moves `current` toward `target` at `speed_m_per_s`
+/// whatever the distance (for intermediate waypoints, which the hand
+/// passes through rather than stops at); orientation as [`track_pose`].
+pub fn move_through(
+    current: &EePose,
+    target: &Isometry3<f64>,
+    rotation_gain_per_s: f64,
+    speed_m_per_s: f64,
+) -> Twist {
+    let dp: Vector3<f64> = target.translation.vector - current.position_m;
+    let n = dp.norm();
+    let v = if n > 1e-9 {
+        dp * (speed_m_per_s / n)
+    } else {
+        Vector3::zeros()
+    };
+    let t = track_pose(current, target, 0.0, rotation_gain_per_s, 0.0);
+    Twist::new(v, t.angular)
+}
+
 /// Distance from `current` to `target`'s position, m.
 pub fn distance_m(current: &EePose, target: &Isometry3<f64>) -> f64 {
     (target.translation.vector - current.position_m).norm()

@@ -94,7 +94,7 @@ impl PushSkill {
         let h = &obs.hands[self.hand];
         self.start_m.get_or_insert(h.pose.position_m);
         if self.tare.is_none() {
-            self.tare = Some(skin_tare(h, representation)?);
+            self.tare = Some(skin_tare(h, representation, self.skills.skin_deadband_n)?);
         }
         let tare = self.tare.unwrap_or_else(Wrench::zero);
         if self.phase == Phase::Finished {
@@ -112,7 +112,8 @@ impl PushSkill {
         match self.phase {
             Phase::Pushing => {
                 self.trajectory.record(obs, representation)?;
-                let m = hand_measurement(h, dt_s, representation, &tare)?;
+                let m =
+                    hand_measurement(h, dt_s, representation, self.skills.skin_deadband_n, &tare)?;
                 let step = self.controller.step(&m)?;
                 self.peak_contact_force_n = self.peak_contact_force_n.max(step.contact_force_n);
                 self.push_s += dt_s;

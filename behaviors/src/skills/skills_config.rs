@@ -32,6 +32,9 @@ pub struct SkillsConfig {
     pub timeout_factor: f64,
     /// Added to every skill timeout, s.
     pub timeout_margin_s: f64,
+    /// Skin cells reading less total force than this count as untouched
+    /// in the controllers' skin wrench, N (about 3 sigma of a cell's noise).
+    pub skin_deadband_n: f64,
     /// Gap between palm and object at which grasp closing starts, m.
     pub pre_touch_gap_m: f64,
     /// Hand-centre height for moves over the workspace (above every
@@ -68,6 +71,7 @@ impl Default for SkillsConfig {
             push_retract_m: 0.01,
             timeout_factor: 3.0,
             timeout_margin_s: 2.0,
+            skin_deadband_n: 0.05,
             pre_touch_gap_m: 0.015,
             transit_height_m: 0.25,
             verification_record_s: 1.5,
@@ -111,6 +115,7 @@ impl SkillsConfig {
         }
         let non_negative = [
             ("push_retract_m", self.push_retract_m, 0.1),
+            ("skin_deadband_n", self.skin_deadband_n, 1.0),
             ("timeout_margin_s", self.timeout_margin_s, 60.0),
             ("grip_settle_s", self.grip_settle_s, 10.0),
             ("hold_s", self.hold_s, 60.0),

@@ -85,9 +85,11 @@ impl VerificationSqueeze {
     /// The squeeze for a synthesised grasp, from the hands at `start`: each
     /// hand rises to `transit_height_m`, moves over its approach pose,
     /// descends to it, then goes in to `pre_touch_gap_m` short of the touch
-    /// distance, palm on the grasp axis.
+    /// distance (at least `min_touch_distance_m`: a cloud seen from one side
+    /// underestimates the width), palm on the grasp axis.
     pub fn from_grasp(
         grasp: &BimanualGrasp,
+        min_touch_distance_m: f64,
         table_z_m: f64,
         start: PerHand<EePose>,
         closing: &GraspClosingConfig,
@@ -104,7 +106,8 @@ impl VerificationSqueeze {
             let q = robot_orientation(&g.grasp_pose.rotation);
             let n = g.palm_normal.into_inner();
             let approach = g.approach_pose.translation.vector;
-            let touch = grasp.centre_m.coords - n * (g.touch_distance_m + skills.pre_touch_gap_m);
+            let touch = grasp.centre_m.coords
+                - n * (g.touch_distance_m.max(min_touch_distance_m) + skills.pre_touch_gap_m);
             let pre_touch = Vector3::new(touch.x, touch.y, g.grasp_pose.translation.z);
             let here = start[hand].position_m;
             let at = |p: Vector3<f64>| Isometry3::from_parts(Translation3::from(p), q);
@@ -151,7 +154,11 @@ impl VerificationSqueeze {
                 if self.paths.left.is_done() && self.paths.right.is_done() {
                     // Free hands, a gap short of the object: tare the skin.
                     for hand in Hand::BOTH {
-                        self.tare[hand] = skin_tare(&obs.hands[hand], representation)?;
+                        self.tare[hand] = skin_tare(
+                            &obs.hands[hand],
+                            representation,
+                            self.skills.skin_deadband_n,
+                        )?;
                     }
                     self.enter(Phase::Closing);
                 } else if self.phase_s > self.approach_timeout_s {
@@ -165,8 +172,13 @@ impl VerificationSqueeze {
             Phase::Closing | Phase::Recording | Phase::Holding => {
                 let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
                 for hand in Hand::BOTH {
-                    let m =
-                        hand_measurement(&obs.hands[hand], dt_s, representation, &self.tare[hand])?;
+                    let m = hand_measurement(
+                        &obs.hands[hand],
+                        dt_s,
+                        representation,
+                        self.skills.skin_deadband_n,
+                        &self.tare[hand],
+                    )?;
                     let step = self.closers[hand].step(&m)?;
                     self.contact_force_n[hand] = step.contact_force_n;
                     out[hand] = HandCommand::Twist(step.twist);

@@ -1,0 +1,175 @@
+//! What the mission knows about one object candidate: where it was met,
+//! the contact points gathered on it, its pushes and their beliefs, and
+//! the verdicts.
+
+use handsight_perception::{
+    fuse, max_confidence, FusionConfig, FusionRule, Label, Posterior, Vote, WeightClass,
+};
+use handsight_planning::{ObjectId, PushPlan, RepushPlanner};
+use handsight_robot::Hand;
+use nalgebra::{Point3, Vector3};
+
+use super::MissionError;
+
+/// One classified push (or the verification squeeze).
+#[derive(Clone, Debug)]
+pub struct PushRecord {
+    /// Hand position when the push began, m.
+    pub start_m: Vector3<f64>,
+    /// Push direction (unit, world; zero for verification).
+    pub direction: Vector3<f64>,
+    /// The windows' posteriors.
+    pub posteriors: Vec<Posterior>,
+    /// The majority vote.
+    pub vote: Vote,
+}
+
+/// A belief about a contact: a label with its confidences.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Belief {
+    /// The decision.
+    pub label: Label,
+    /// Object confidence.
+    pub object_confidence: f64,
+    /// Weight confidence.
+    pub weight_confidence: f64,
+}
+
+impl Belief {
+    /// The belief of one vote.
+    pub fn of_vote(v: &Vote) -> Result<Self, MissionError> {
+        Ok(Self {
+            label: Label::new(v.object.class, WeightClass::from_index(v.weight.class)?)?,
+            object_confidence: v.object.confidence,
+            weight_confidence: v.weight.confidence,
+        })
+    }
+}
+
+/// One object candidate.
+#[derive(Clone, Debug)]
+pub struct ContactState {
+    /// Its id (belief events, report, map labels).
+    pub id: u32,
+    /// The hand that met it.
+    pub hand: Hand,
+    /// Contact points gathered on it (encounter, pushes, squeeze), world.
+    pub points_m: Vec<Point3<f64>>,
+    /// The direction the hand was moving when it met the object.
+    pub approach_direction: Option<Vector3<f64>>,
+    /// The first push's plan (re-pushes go round from it).
+    pub first_push: Option<PushPlan>,
+    /// Re-push planning state.
+    pub repush: Option<RepushPlanner>,
+    /// Every single-hand push, in order.
+    pub pushes: Vec<PushRecord>,
+    /// The verification squeeze's classification.
+    pub verification: Option<PushRecord>,
+    /// Whether the single-hand stage took it for the target.
+    pub taken_as_target: bool,
+    /// Its label in the voxel map once marked.
+    pub map_object: Option<ObjectId>,
+}
+
+/// Contact points kept per contact (the newest; older ones are dropped).
+pub const MAX_CONTACT_POINTS: usize = 4000;
+
+impl ContactState {
+    /// A contact met by `hand` at `points_m`.
+    pub fn new(id: u32, hand: Hand, points_m: Vec<Point3<f64>>) -> Self {
+        Self {
+            id,
+            hand,
+            points_m,
+            approach_direction: None,
+            first_push: None,
+            repush: None,
+            pushes: Vec::new(),
+            verification: None,
+            taken_as_target: false,
+            map_object: None,
+        }
+    }
+
+    /// Adds contact points, keeping at most [`MAX_CONTACT_POINTS`].
+    pub fn add_points(&mut self, points: impl IntoIterator<Item = Point3<f64>>) {
+        self.points_m.extend(points);
+        if self.points_m.len() > MAX_CONTACT_POINTS {
+            let excess = self.points_m.len() - MAX_CONTACT_POINTS;
+            self.points_m.drain(..excess);
+        }
+    }
+
+    /// The single-hand belief under `policy`: `max_confidence` keeps the
+    /// most confident push (paper 003); `fused` multiplies every window
+    /// posterior of every push with `fusion`'s prior (uniform when empty)
+    /// and floor. `None` before the first push.
+    pub fn belief(
+        &self,
+        policy: FusionRule,
+        fusion: &FusionConfig,
+    ) -> Result<Option<Belief>, MissionError> {
+        match policy {
+            FusionRule::MaxConfidence => {
+                let votes: Vec<Vote> = self.pushes.iter().map(|p| p.vote).collect();
+                max_confidence(&votes)
+                    .map(|v| Belief::of_vote(&v))
+                    .transpose()
+            }
+            FusionRule::Fused => {
+                let all: Vec<Posterior> = self
+                    .pushes
+                    .iter()
+                    .flat_map(|p| p.posteriors.iter().cloned())
+                    .collect();
+                let Some(f) = fuse(&all, fusion)? else {
+                    return Ok(None);
+                };
+                Ok(Some(Belief {
+                    label: Label::new(f.object.class, WeightClass::from_index(f.weight.class)?)?,
+                    object_confidence: f.object.confidence,
+                    weight_confidence: f.weight.confidence,
+                }))
+            }
+        }
+    }
+
+    /// The verification's belief, if it ran.
+    pub fn verification_belief(&self) -> Result<Option<Belief>, MissionError> {
+        self.verification
+            .as_ref()
+            .map(|v| Belief::of_vote(&v.vote))
+            .transpose()
+    }
+
+    /// The mean of the last `n` contact points.
+    pub fn recent_mean_m(&self, n: usize) -> Option<Point3<f64>> {
+        let k = self.points_m.len().min(n);
+        if k == 0 {
+            return None;
+        }
+        let sum: Vector3<f64> = self.points_m[self.points_m.len() - k..]
+            .iter()
+            .map(|p| p.coords)
+            .sum();
+        Some(Point3::from(sum / k as f64))
+    }
+}
+
+/// The voted posterior of a push: the mean of its windows' posteriors.
+pub fn belief_posterior(record: &PushRecord) -> Posterior {
+    let n = record.posteriors.len().max(1) as f64;
+    let mut out = Posterior {
+        object: [0.0; handsight_perception::OBJECT_CLASSES],
+        weight: [0.0; handsight_perception::WEIGHT_CLASSES],
+    };
+    for p in &record.posteriors {
+        for (o, v) in out.object.iter_mut().zip(&p.object) {
+            *o += v / n;
+        }
+        for (o, v) in out.weight.iter_mut().zip(&p.weight) {
+            *o += v / n;
+        }
+    }
+    out
+}

@@ -1,0 +1,416 @@
+//! The mission runtime: owns the robot, the classifier, the shared world
+//! and the tree, and runs one 100 Hz cycle per [`Mission::step`]: observe,
+//! check the limits, perceive, integrate the map, tick the tree, step the
+//! skills, command, and fill the [`CycleRecord`].
+
+use std::sync::{Arc, Mutex};
+
+use handsight_perception::{skin_wrenches, tactile_point_cloud, ContactSet, TactilePointCloud};
+use handsight_planning::{BimanualSearch, MapSnapshot, VoxelMap};
+use handsight_robot::{Command, Hand, Observation, PerHand, Robot, CELLS_PER_HAND};
+use nalgebra::{Isometry3, Vector3};
+
+use super::perceive::{hand_contacts, tactile_frame};
+use super::safety::{check_limits, Peaks};
+use super::stepping::step_skills;
+use super::world::{MissionHandle, MissionWorld, MISSION_HANDLE_KEY};
+use super::{
+    CycleRecord, MissionClassifier, MissionError, MissionOutcome, MissionPhase, MissionReport,
+    MissionSpec, SkinBaseline,
+};
+
+/// Time constant of the skin force baselines, s.
+const SKIN_BASELINE_TAU_S: f64 = 2.0;
+use crate::skills::{planner_pose, safe_stop};
+use crate::tasks::register_task_nodes;
+use crate::tree::value::CustomValue;
+use crate::tree::{Blackboard, NodeStatus, Registry, TransitionLog, Tree, TreeDocument, Value};
+
+/// One mission on one robot.
+pub struct Mission<R: Robot> {
+    pub(super) spec: MissionSpec,
+    robot: R,
+    pub(super) classifier: MissionClassifier<R>,
+    pub(super) world: MissionHandle,
+    tree: Tree,
+    transitions: Arc<Mutex<TransitionLog>>,
+    pub(super) record: CycleRecord,
+    previous_poses: PerHand<Option<Isometry3<f64>>>,
+    start_time_s: Option<f64>,
+    last_time_s: Option<f64>,
+    pub(super) peaks: Peaks,
+    interrupt: Option<String>,
+    pub(super) finished: Option<(MissionOutcome, String)>,
+    pub(super) paths: PerHand<Vec<[f64; 2]>>,
+    pub(super) path_length_m: PerHand<f64>,
+    last_position: PerHand<Option<Vector3<f64>>>,
+    baseline: SkinBaseline,
+    corrected: Observation,
+}
+
+fn config_error(e: impl ToString) -> MissionError {
+    let text = e.to_string();
+    match text.split_once(" = ") {
+        Some((field, rest)) => MissionError::config(field, rest, "see the message"),
+        None => MissionError::config("mission", text, "a valid configuration"),
+    }
+}
+
+fn empty_cloud() -> TactilePointCloud {
+    TactilePointCloud {
+        points: [[0.0; handsight_perception::POINT_FEATURES]; handsight_perception::CELLS],
+        mask: [false; handsight_perception::CELLS],
+    }
+}
+
+impl<R: Robot> Mission<R> {
+    /// Loads the tree (`spec.tree_path`) with the task nodes registered,
+    /// checks it, builds the map, the searches and the shared world.
+    pub fn new(
+        spec: MissionSpec,
+        mut robot: R,
+        classifier: MissionClassifier<R>,
+    ) -> Result<Self, MissionError> {
+        spec.limits.validate().map_err(config_error)?;
+        spec.runtime.validate().map_err(config_error)?;
+        spec.planning.validate()?;
+        spec.control.validate()?;
+        spec.perception.validate()?;
+        let map = VoxelMap::new(&spec.planning.map, &spec.planning.hand)?;
+        let search = BimanualSearch::new(&map, &spec.planning)?;
+        let observation = robot.observe()?;
+        let world = MissionHandle(Arc::new(Mutex::new(MissionWorld {
+            spec: spec.clone(),
+            observation: observation.clone(),
+            contact_sets: PerHand::default(),
+            map,
+            search,
+            arms: PerHand::default(),
+            bimanual: None,
+            encounters: PerHand::default(),
+            fresh_contact_s: PerHand::default(),
+            contacts: Vec::new(),
+            outcome: None,
+            beliefs: Vec::new(),
+            grip_force_n: PerHand::default(),
+            identified: None,
+            lift: (0.0, 0.0),
+            notes: Vec::new(),
+        })));
+        let blackboard = Blackboard::new_root();
+        let set = |k: &str, v: Value| {
+            blackboard
+                .set(k, v)
+                .map_err(|e| MissionError::config(format!("blackboard {k}"), e, "settable"))
+        };
+        set(
+            MISSION_HANDLE_KEY,
+            Value::Custom(CustomValue::new("MissionHandle", world.clone())),
+        )?;
+        set(
+            "evidence_policy",
+            Value::str(super::policy_name(spec.evidence_policy)),
+        )?;
+        set(
+            "confidence_threshold",
+            Value::Double(spec.runtime.confidence_threshold),
+        )?;
+        set("max_repushes", Value::Int(spec.runtime.max_repushes as i64))?;
+        let mut registry = Registry::with_builtins();
+        register_task_nodes(&mut registry);
+        let path = spec.tree_path.display().to_string();
+        let doc = TreeDocument::from_file(&spec.tree_path);
+        let mut tree = registry
+            .create_tree(&doc, spec.tree_id.as_deref(), blackboard)
+            .map_err(|source| MissionError::Tree {
+                path: path.clone(),
+                source,
+            })?;
+        let transitions = TransitionLog::shared();
+        tree.add_observer(transitions.clone());
+        let record = CycleRecord {
+            cycle: 0,
+            observation,
+            command: Command::hold(),
+            point_cloud: empty_cloud(),
+            skin_wrenches: PerHand::default(),
+            transitions: Vec::new(),
+            beliefs: Vec::new(),
+            map: None,
+            phase: MissionPhase::Exploring,
+            coverage: PerHand::default(),
+            pushes: 0,
+        };
+        Ok(Self {
+            spec,
+            robot,
+            classifier,
+            world,
+            tree,
+            transitions,
+            record,
+            previous_poses: PerHand::default(),
+            start_time_s: None,
+            last_time_s: None,
+            peaks: Peaks::default(),
+            interrupt: None,
+            finished: None,
+            paths: PerHand::default(),
+            path_length_m: PerHand::default(),
+            last_position: PerHand::default(),
+            baseline: SkinBaseline::new(SKIN_BASELINE_TAU_S),
+            corrected: Observation::default(),
+        })
+    }
+
+    /// One cycle. `Ok(Some(outcome))` once the mission has ended
+    /// (`Retrieved`, `NotFound` or `Aborted`: a safety limit, the time
+    /// limit, stale or invalid sensor data and interrupts are `Aborted` with
+    /// a reason, not errors); `Ok(None)` while running. `Err` only for bugs
+    /// and I/O (a robot refusing a command, a node error).
+    pub fn step(&mut self) -> Result<Option<MissionOutcome>, MissionError> {
+        if let Some((o, _)) = &self.finished {
+            return Ok(Some(*o));
+        }
+        self.record.transitions.clear();
+        self.record.beliefs.clear();
+        self.record.map = None;
+        if let Some(reason) = self.interrupt.take() {
+            return self.abort(reason);
+        }
+        let dt_s = 1.0 / self.spec.runtime.rate_hz;
+        let mut obs = std::mem::take(&mut self.record.observation);
+        let observed = self.robot.observe_into(&mut obs);
+        self.record.observation = obs;
+        if let Err(e) = observed {
+            return self.abort(format!("sensor data: {e}"));
+        }
+        let obs = &self.record.observation;
+        if let Err(e) = obs.validate(CELLS_PER_HAND) {
+            return self.abort(format!("invalid sensor data: {e}"));
+        }
+        if let Some(t) = self.last_time_s {
+            if obs.time_s <= t {
+                return self.abort(format!(
+                    "stale sensor data: observation time {} s did not advance past {t} s",
+                    obs.time_s
+                ));
+            }
+        }
+        self.last_time_s = Some(obs.time_s);
+        let t0 = *self.start_time_s.get_or_insert(obs.time_s);
+        if let Some(reason) = check_limits(obs, &self.spec.limits, obs.time_s - t0, &mut self.peaks)
+        {
+            return self.abort(reason);
+        }
+        self.baseline
+            .correct(&self.record.observation, dt_s, &mut self.corrected);
+        self.perceive()?;
+        let status = self.tree.tick_once().map_err(MissionError::Tick)?;
+        self.record.transitions = std::mem::take(
+            &mut self
+                .transitions
+                .lock()
+                .unwrap_or_else(|e| e.into_inner())
+                .records,
+        );
+        let handle = self.world.clone();
+        let mut w = handle.lock();
+        let command = step_skills(&mut w, dt_s, &self.robot, &mut self.classifier)?;
+        self.record.beliefs = std::mem::take(&mut w.beliefs);
+        self.record.pushes = w.contacts.iter().map(|c| c.pushes.len() as u32).sum();
+        self.record.phase = phase_of(&w);
+        let map_due = self
+            .record
+            .cycle
+            .is_multiple_of(self.spec.runtime.map_period_cycles as u64);
+        if map_due {
+            self.record.coverage = PerHand::new(
+                w.search.left.coverage(&w.map).fraction(),
+                w.search.right.coverage(&w.map).fraction(),
+            );
+            self.record.map = Some(w.map.snapshot());
+        }
+        let verdict = w.outcome.clone();
+        drop(w);
+        self.robot.command(&command)?;
+        self.record.command = command;
+        self.robot.step(dt_s)?;
+        self.track_paths();
+        self.record.cycle += 1;
+        if status.is_completed() || verdict.is_some() {
+            let (outcome, reason) = verdict.unwrap_or((
+                MissionOutcome::Aborted,
+                format!("the tree ended {status:?} without an outcome node"),
+            ));
+            if status == NodeStatus::Running {
+                self.tree.halt().map_err(MissionError::Tick)?;
+            }
+            self.finish(outcome, reason)?;
+        }
+        Ok(self.finished.as_ref().map(|(o, _)| *o))
+    }
+
+    /// Contacts, map and the world's observation use the baseline-corrected
+    /// skin; the record and the point cloud keep the robot's readings.
+    fn perceive(&mut self) -> Result<(), MissionError> {
+        let obs = &self.corrected;
+        let handle = self.world.clone();
+        let mut w = handle.lock();
+        let table_z = w.table_z_m();
+        let band = self.spec.runtime.table_contact_band_m;
+        let mut sets = PerHand::new(ContactSet::default(), ContactSet::default());
+        let mut frames = Vec::with_capacity(2);
+        for hand in Hand::BOTH {
+            let h = &obs.hands[hand];
+            sets[hand] = hand_contacts(h, &self.spec.perception, table_z, band)?;
+            frames.push(tactile_frame(
+                h,
+                &sets[hand],
+                self.previous_poses[hand].as_ref(),
+            ));
+            self.previous_poses[hand] = Some(planner_pose(&h.pose.to_isometry()));
+        }
+        w.map.integrate(&frames)?;
+        w.contact_sets = sets;
+        w.observation.clone_from(obs);
+        let obs = &self.record.observation;
+        let repr = &self.spec.perception.representation;
+        self.record.point_cloud = tactile_point_cloud(
+            PerHand::new(Some(&obs.hands.left), Some(&obs.hands.right)),
+            repr,
+        )?;
+        self.record.skin_wrenches = PerHand::new(
+            skin_wrenches(&obs.hands.left, repr)?,
+            skin_wrenches(&obs.hands.right, repr)?,
+        );
+        Ok(())
+    }
+
+    fn track_paths(&mut self) {
+        for hand in Hand::BOTH {
+            let p = self.record.observation.hands[hand].pose.position_m;
+            match self.last_position[hand] {
+                Some(q) => {
+                    let d = (p - q).norm();
+                    self.path_length_m[hand] += d;
+                    let last = self.paths[hand].last().copied();
+                    if last.is_none_or(|l| {
+                        ((l[0] - p.x).powi(2) + (l[1] - p.y).powi(2)).sqrt() >= 0.005
+                    }) {
+                        self.paths[hand].push([p.x, p.y]);
+                    }
+                }
+                None => self.paths[hand].push([p.x, p.y]),
+            }
+            self.last_position[hand] = Some(p);
+        }
+    }
+
+    fn abort(&mut self, reason: String) -> Result<Option<MissionOutcome>, MissionError> {
+        self.tree.halt().map_err(MissionError::Tick)?;
+        self.finish(MissionOutcome::Aborted, reason)?;
+        Ok(Some(MissionOutcome::Aborted))
+    }
+
+    /// Ends the mission: every skill dropped, both hands stopped.
+    fn finish(&mut self, outcome: MissionOutcome, reason: String) -> Result<(), MissionError> {
+        {
+            let mut w = self.world.lock();
+            w.arms = PerHand::default();
+            w.bimanual = None;
+            if w.outcome.is_none() {
+                w.outcome = Some((outcome, reason.clone()));
+            }
+            self.record.map = Some(w.map.snapshot());
+        }
+        let stop = safe_stop();
+        self.robot.command(&stop)?;
+        self.record.command = stop;
+        self.record.phase = MissionPhase::Done;
+        self.finished = Some((outcome, reason));
+        Ok(())
+    }
+
+    /// The last cycle's record.
+    pub fn cycle(&self) -> &CycleRecord {
+        &self.record
+    }
+
+    /// Interrupt (Ctrl-C): at the next step the tree is halted, both hands
+    /// get zero twist (they stop where they are; a grip is held, not
+    /// opened, since the hands do not move apart) and the mission ends
+    /// `Aborted` with `reason`.
+    pub fn interrupt(&mut self, reason: &str) {
+        if self.finished.is_none() {
+            self.interrupt = Some(reason.to_string());
+        }
+    }
+
+    /// The report so far; see [`super::report_builder`].
+    pub fn report(&self, wall_time_s: f64) -> MissionReport {
+        super::report_builder::build(self, wall_time_s)
+    }
+
+    /// The current voxel map.
+    pub fn map_snapshot(&self) -> MapSnapshot {
+        self.world.lock().map.snapshot()
+    }
+
+    /// The world shared with the task nodes (for inspection; lock it only
+    /// between steps).
+    pub fn world(&self) -> &MissionHandle {
+        &self.world
+    }
+
+    /// The robot.
+    pub fn robot(&self) -> &R {
+        &self.robot
+    }
+
+    /// The robot, mutable.
+    pub fn robot_mut(&mut self) -> &mut R {
+        &mut self.robot
+    }
+
+    /// The mission.
+    pub fn spec(&self) -> &MissionSpec {
+        &self.spec
+    }
+
+    /// The time the mission has run, robot clock, s.
+    pub fn elapsed_s(&self) -> f64 {
+        match (self.start_time_s, self.last_time_s) {
+            (Some(a), Some(b)) => b - a,
+            _ => 0.0,
+        }
+    }
+
+    /// What went wrong on the way (skill failures, searches stopped),
+    /// time-stamped.
+    pub fn notes(&self) -> Vec<String> {
+        self.world.lock().notes.clone()
+    }
+
+    /// Why it ended, once it has.
+    pub fn end_reason(&self) -> Option<&str> {
+        self.finished.as_ref().map(|(_, r)| r.as_str())
+    }
+}
+
+fn phase_of(w: &MissionWorld) -> MissionPhase {
+    use super::world::{ArmSlot, BimanualKind};
+    match &w.bimanual {
+        Some(t) => match t.kind {
+            BimanualKind::Squeeze(_) => MissionPhase::Verifying,
+            BimanualKind::GraspLift(_) => MissionPhase::Lifting,
+        },
+        None if Hand::BOTH
+            .iter()
+            .any(|h| matches!(w.arms[*h], ArmSlot::Task(_))) =>
+        {
+            MissionPhase::Classifying
+        }
+        None => MissionPhase::Exploring,
+    }
+}

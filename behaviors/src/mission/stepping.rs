@@ -1,0 +1,328 @@
+//! The skills' half of a cycle: each arm's (or both hands') skill is
+//! stepped with this cycle's observation, finished pushes and squeezes are
+//! classified, and sweeps that meet an object open a new contact.
+
+use handsight_perception::{PushClassification, VoteOutcome};
+use handsight_robot::{Command, Hand, HandCommand, Twist};
+use nalgebra::Point3;
+
+use super::world::{arm_of, ArmSlot, ArmTaskKind, BimanualKind};
+use super::{
+    BeliefEvent, BeliefStage, ContactState, MissionClassifier, MissionError, MissionWorld,
+    PushRecord,
+};
+use crate::skills::{move_through, robot_pose, PushSkill, SkillStatus};
+
+const STOP: HandCommand = HandCommand::Twist(Twist {
+    linear: nalgebra::Vector3::new(0.0, 0.0, 0.0),
+    angular: nalgebra::Vector3::new(0.0, 0.0, 0.0),
+});
+
+/// Steps every active skill; returns the command for both hands.
+pub fn step_skills<R>(
+    w: &mut MissionWorld,
+    dt_s: f64,
+    robot: &R,
+    classifier: &mut MissionClassifier<R>,
+) -> Result<Command, MissionError> {
+    let mut command = Command::hold();
+    command.hands.left = STOP;
+    command.hands.right = STOP;
+    if w.bimanual.is_some() {
+        step_bimanual(w, dt_s, robot, classifier, &mut command)?;
+        return Ok(command);
+    }
+    for hand in Hand::BOTH {
+        command.hands[hand] = step_arm(w, hand, dt_s, robot, classifier)?;
+    }
+    Ok(command)
+}
+
+fn step_bimanual<R>(
+    w: &mut MissionWorld,
+    dt_s: f64,
+    robot: &R,
+    classifier: &mut MissionClassifier<R>,
+    command: &mut Command,
+) -> Result<(), MissionError> {
+    let repr = w.spec.perception.representation.clone();
+    let Some(task) = w.bimanual.as_mut() else {
+        return Ok(());
+    };
+    let id = task.contact;
+    match &mut task.kind {
+        BimanualKind::Squeeze(s) => {
+            command.hands = s.step(&w.observation, dt_s, &repr)?;
+            let status = s.status().clone();
+            if s.touching() {
+                let points: Vec<Point3<f64>> = Hand::BOTH
+                    .iter()
+                    .flat_map(|h| w.contact_sets[*h].points_m.iter().map(|p| Point3::from(*p)))
+                    .collect();
+                if let Some(c) = w.contacts.iter_mut().find(|c| c.id == id) {
+                    c.add_points(points);
+                }
+            }
+            if task.outcome.is_none() {
+                match status {
+                    SkillStatus::Succeeded => {
+                        let trajectory = s.trajectory().clone();
+                        let outcome = classify(
+                            w,
+                            id,
+                            BeliefStage::Verification,
+                            &trajectory,
+                            nalgebra::Vector3::zeros(),
+                            nalgebra::Vector3::zeros(),
+                            robot,
+                            classifier,
+                        )?;
+                        if let Some(t) = w.bimanual.as_mut() {
+                            t.outcome = Some(outcome);
+                        }
+                    }
+                    SkillStatus::Failed(r) => task.outcome = Some(Err(r)),
+                    SkillStatus::Running => {}
+                }
+            }
+            if let Some(Some(Err(r))) = w.bimanual.as_ref().map(|t| t.outcome.clone()) {
+                if !w.notes.last().is_some_and(|n| n.ends_with(&r)) {
+                    w.note(format!("verification of contact {id}: {r}"));
+                }
+            }
+        }
+        BimanualKind::GraspLift(g) => {
+            command.hands = g.step(&w.observation, dt_s, &repr)?;
+            w.lift = (g.lifted_m().max(w.lift.0), g.held_s());
+            if task.outcome.is_none() {
+                match g.status() {
+                    SkillStatus::Succeeded => task.outcome = Some(Ok(())),
+                    SkillStatus::Failed(r) => {
+                        let r = r.clone();
+                        task.outcome = Some(Err(r.clone()));
+                        w.note(format!("grasp of contact {id}: {r}"));
+                    }
+                    SkillStatus::Running => {}
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+fn step_arm<R>(
+    w: &mut MissionWorld,
+    hand: Hand,
+    dt_s: f64,
+    robot: &R,
+    classifier: &mut MissionClassifier<R>,
+) -> Result<HandCommand, MissionError> {
+    let skills = w.spec.runtime.skills.clone();
+    let repr = w.spec.perception.representation.clone();
+    match &mut w.arms[hand] {
+        ArmSlot::Idle => Ok(STOP),
+        ArmSlot::Sweep { lift_first } => {
+            if let Some(path) = lift_first {
+                if !path.is_done() {
+                    let twist = path.step(&w.observation.hands[hand].pose, &skills);
+                    return Ok(HandCommand::Twist(twist));
+                }
+            }
+            sweep(w, hand, dt_s)
+        }
+        ArmSlot::Task(task) => {
+            if task.outcome.is_some() {
+                return Ok(STOP);
+            }
+            let id = task.contact;
+            match &mut task.kind {
+                ArmTaskKind::Reposition {
+                    path,
+                    direction,
+                    elapsed_s,
+                    timeout_s,
+                } => {
+                    *elapsed_s += dt_s;
+                    let twist = path.step(&w.observation.hands[hand].pose, &skills);
+                    if path.is_done() {
+                        let push = PushSkill::new(hand, *direction, &w.spec.control.push, &skills)?;
+                        task.kind = ArmTaskKind::Push(Box::new(push));
+                    } else if *elapsed_s > *timeout_s {
+                        task.outcome = Some(Err(format!(
+                            "re-push repositioning not finished after {timeout_s:.1} s"
+                        )));
+                        return Ok(STOP);
+                    }
+                    Ok(HandCommand::Twist(twist))
+                }
+                ArmTaskKind::Push(push) => {
+                    let cmd = push.step(&w.observation, dt_s, &repr)?;
+                    let status = push.status().clone();
+                    let points: Vec<Point3<f64>> = w.contact_sets[hand]
+                        .points_m
+                        .iter()
+                        .map(|p| Point3::from(*p))
+                        .collect();
+                    let start = push.start_m().unwrap_or_default();
+                    let direction = push.direction().into_inner();
+                    let trajectory = match status {
+                        SkillStatus::Succeeded => Some(push.trajectory().clone()),
+                        _ => None,
+                    };
+                    if let SkillStatus::Failed(r) = &status {
+                        task.outcome = Some(Err(r.clone()));
+                    }
+                    if let Some(c) = w.contacts.iter_mut().find(|c| c.id == id) {
+                        c.add_points(points);
+                    }
+                    if let Some(t) = trajectory {
+                        let outcome = classify(
+                            w,
+                            id,
+                            BeliefStage::SingleHand,
+                            &t,
+                            start,
+                            direction,
+                            robot,
+                            classifier,
+                        )?;
+                        if let ArmSlot::Task(task) = &mut w.arms[hand] {
+                            task.outcome = Some(outcome);
+                        }
+                    }
+                    Ok(cmd)
+                }
+            }
+        }
+    }
+}
+
+/// Follows the arm's search lanes; stops and opens a contact when the hand
+/// meets an object that is not already marked.
+fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, MissionError> {
+    let skills = &w.spec.runtime.skills;
+    let regions = w.map.collision_regions();
+    let set = &w.contact_sets[hand];
+    let cells = &w.observation.hands[hand].skin.cells;
+    let mut fresh = Vec::new();
+    let mut force_n = 0.0;
+    for (k, p) in set.cells.iter().zip(&set.points_m) {
+        let p = Point3::from(*p);
+        let marked = regions
+            .iter()
+            .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01));
+        if !marked {
+            fresh.push(p);
+            force_n += cells.get(*k).map_or(0.0, |c| c.total_force_n().max(0.0));
+        }
+    }
+    if fresh.is_empty() {
+        w.fresh_contact_s[hand] = 0.0;
+    } else {
+        w.fresh_contact_s[hand] += dt_s;
+    }
+    let rt = &w.spec.runtime;
+    if fresh.len() > w.spec.perception.contact.encounter_cells
+        || (!fresh.is_empty()
+            && (force_n >= rt.encounter_force_n
+                || w.fresh_contact_s[hand] >= rt.encounter_persist_s))
+    {
+        w.fresh_contact_s[hand] = 0.0;
+        let id = w.contacts.len() as u32;
+        let mut c = ContactState::new(id, hand, fresh);
+        let v = w.observation.hands[hand].twist.linear;
+        c.approach_direction = (v.norm() > 1e-4).then_some(v);
+        w.contacts.push(c);
+        w.encounters[hand] = Some(id);
+        w.arms[hand] = ArmSlot::Idle;
+        return Ok(STOP);
+    }
+    let pose = w.observation.hands[hand].pose;
+    let search = w.search.arm_mut(arm_of(hand));
+    while let Some(next) = search.next_pose() {
+        let target = robot_pose(&next);
+        if crate::skills::distance_m(&pose, &target) < skills.waypoint_tolerance_m {
+            search.advance();
+            continue;
+        }
+        // Lane waypoints are 1 cm apart: sweep through them at full speed.
+        return Ok(HandCommand::Twist(move_through(
+            &pose,
+            &target,
+            skills.rotation_gain_per_s,
+            skills.sweep_speed_m_per_s,
+        )));
+    }
+    Ok(STOP)
+}
+
+/// Classifies a finished push (or squeeze) of contact `id`, records it on
+/// the contact and as a belief event; `Err(reason)` when it gave no vote.
+#[allow(clippy::too_many_arguments)]
+fn classify<R>(
+    w: &mut MissionWorld,
+    id: u32,
+    stage: BeliefStage,
+    trajectory: &crate::skills::Trajectory,
+    start_m: nalgebra::Vector3<f64>,
+    direction: nalgebra::Vector3<f64>,
+    robot: &R,
+    classifier: &mut MissionClassifier<R>,
+) -> Result<Result<(), String>, MissionError> {
+    let policy = w.spec.evidence_policy;
+    let fusion = w.spec.perception.fusion.clone();
+    let windowing = w.spec.perception.windowing;
+    let Some(c) = w.contacts.iter_mut().find(|c| c.id == id) else {
+        return Ok(Err(format!("contact {id} is unknown")));
+    };
+    let point = c
+        .recent_mean_m(200)
+        .map(|p| [p.x, p.y, p.z])
+        .unwrap_or([start_m.x, start_m.y, start_m.z]);
+    let PushClassification { posteriors, vote } =
+        classifier.classify(robot, stage, trajectory, point, &windowing)?;
+    let VoteOutcome::Decided(vote) = vote else {
+        return Ok(Err(format!(
+            "{} frames: too few for one window of {}",
+            trajectory.frames().len(),
+            windowing.length_frames
+        )));
+    };
+    let record = PushRecord {
+        start_m,
+        direction,
+        posteriors,
+        vote,
+    };
+    let windows = record.posteriors.len();
+    let own = super::Belief::of_vote(&vote)?;
+    let posterior = super::belief_posterior(&record);
+    match stage {
+        BeliefStage::SingleHand => c.pushes.push(record),
+        BeliefStage::Verification => c.verification = Some(record),
+    }
+    let combined = match stage {
+        BeliefStage::SingleHand => c.belief(policy, &fusion)?.unwrap_or(own),
+        BeliefStage::Verification => own,
+    };
+    let push_index = match stage {
+        BeliefStage::SingleHand => c.pushes.len() as u32,
+        BeliefStage::Verification => 0,
+    };
+    w.beliefs.push(BeliefEvent {
+        contact_id: id,
+        push_index,
+        stage,
+        hands: trajectory.hands(),
+        start_time_s: trajectory.start_time_s(),
+        end_time_s: trajectory.end_time_s(),
+        windows,
+        posterior,
+        decision: own.label,
+        object_confidence: own.object_confidence,
+        weight_confidence: own.weight_confidence,
+        combined: combined.label,
+        combined_confidence: combined.object_confidence,
+    });
+    Ok(Ok(()))
+}

@@ -1,0 +1,174 @@
+//! The state the runtime and the task nodes share: the latest observation
+//! and percepts, the voxel map and the searches, what each arm (or both)
+//! is doing, the contacts and the mission's verdict. The runtime owns it
+//! behind a [`MissionHandle`]; task nodes lock it only inside their ticks,
+//! start or stop skills in it and read how they stand.
+
+use std::sync::{Arc, Mutex, MutexGuard};
+
+use handsight_perception::ContactSet;
+use handsight_planning::{Arm, BimanualSearch, VoxelMap};
+use handsight_robot::{Hand, Observation, PerHand};
+use nalgebra::{Point3, Vector3};
+
+use super::{BeliefEvent, ContactState, MissionOutcome, MissionSpec};
+use crate::skills::{GraspLiftHold, PathFollower, PushSkill, VerificationSqueeze};
+
+/// What one arm's task is.
+#[derive(Debug)]
+pub enum ArmTaskKind {
+    /// Pushing (and recording).
+    Push(Box<PushSkill>),
+    /// Going round the object to the next push's start, then pushing along
+    /// `direction`.
+    Reposition {
+        /// The way round.
+        path: PathFollower,
+        /// The push that follows (world, unit).
+        direction: Vector3<f64>,
+        /// Time spent so far, s.
+        elapsed_s: f64,
+        /// Time allowed, s.
+        timeout_s: f64,
+    },
+}
+
+/// A single-arm task at a contact, with its outcome once finished: `Ok`
+/// once the push is classified, `Err` with the reason when it failed.
+#[derive(Debug)]
+pub struct ArmTask {
+    /// The contact.
+    pub contact: u32,
+    /// The skill.
+    pub kind: ArmTaskKind,
+    /// Set by the runtime when the task is over.
+    pub outcome: Option<Result<(), String>>,
+}
+
+/// What one arm is doing.
+#[derive(Debug, Default)]
+pub enum ArmSlot {
+    /// Nothing: the hand holds still (zero twist).
+    #[default]
+    Idle,
+    /// Sweeping its search lanes until it meets an object; `lift_first`
+    /// is a move up out of a marked region's margin to where the lanes'
+    /// re-plan starts.
+    Sweep {
+        /// Followed before the lanes, when set.
+        lift_first: Option<PathFollower>,
+    },
+    /// Working at a contact.
+    Task(ArmTask),
+}
+
+/// What both hands do together.
+#[derive(Debug)]
+pub enum BimanualKind {
+    /// The verification squeeze.
+    Squeeze(Box<VerificationSqueeze>),
+    /// Grasp, lift and hold.
+    GraspLift(Box<GraspLiftHold>),
+}
+
+/// A two-hand task at a contact, with its outcome once finished.
+#[derive(Debug)]
+pub struct BimanualTask {
+    /// The contact.
+    pub contact: u32,
+    /// The skill.
+    pub kind: BimanualKind,
+    /// Set by the runtime when the task is over (the squeeze: once
+    /// classified).
+    pub outcome: Option<Result<(), String>>,
+}
+
+/// Everything the runtime and the task nodes share.
+#[derive(Debug)]
+pub struct MissionWorld {
+    /// The mission.
+    pub spec: MissionSpec,
+    /// The observation of this cycle.
+    pub observation: Observation,
+    /// Each hand's contacts this cycle, table contacts left out.
+    pub contact_sets: PerHand<ContactSet>,
+    /// The tactile voxel map.
+    pub map: VoxelMap,
+    /// Both arms' searches.
+    pub search: BimanualSearch,
+    /// What each arm does (ignored while `bimanual` is set).
+    pub arms: PerHand<ArmSlot>,
+    /// A two-hand task, which commands both hands.
+    pub bimanual: Option<BimanualTask>,
+    /// A sweep that met an object leaves the new contact here.
+    pub encounters: PerHand<Option<u32>>,
+    /// How long each sweeping hand has felt fresh contact without a pause, s.
+    pub fresh_contact_s: PerHand<f64>,
+    /// Every contact, in the order met.
+    pub contacts: Vec<ContactState>,
+    /// The mission's verdict, once a node or the runtime gave it.
+    pub outcome: Option<(MissionOutcome, String)>,
+    /// Classifications finished this cycle.
+    pub beliefs: Vec<BeliefEvent>,
+    /// Allocated grip force per hand, N.
+    pub grip_force_n: PerHand<f64>,
+    /// The contact taken for the target, once verification began.
+    pub identified: Option<u32>,
+    /// Height the object was lifted to, m, and how long it was held, s.
+    pub lift: (f64, f64),
+    /// What went wrong on the way (skill failures, re-plans that found no
+    /// way on), time-stamped, for the report.
+    pub notes: Vec<String>,
+}
+
+/// A shared handle to the [`MissionWorld`], as the task nodes hold it.
+#[derive(Clone, Debug)]
+pub struct MissionHandle(pub Arc<Mutex<MissionWorld>>);
+
+/// The blackboard key under which the runtime leaves the handle for the
+/// task nodes to find when they are built.
+pub const MISSION_HANDLE_KEY: &str = "__mission";
+
+impl MissionHandle {
+    /// Locks the world (a poisoned lock is taken over: the world holds no
+    /// invariant a panicking node could have broken half-way).
+    pub fn lock(&self) -> MutexGuard<'_, MissionWorld> {
+        self.0.lock().unwrap_or_else(|e| e.into_inner())
+    }
+}
+
+/// The planner's arm for a hand.
+pub fn arm_of(hand: Hand) -> Arm {
+    match hand {
+        Hand::Left => Arm::Left,
+        Hand::Right => Arm::Right,
+    }
+}
+
+impl MissionWorld {
+    /// A contact by id.
+    pub fn contact(&self, id: u32) -> Option<&ContactState> {
+        self.contacts.iter().find(|c| c.id == id)
+    }
+
+    /// A contact by id, mutable.
+    pub fn contact_mut(&mut self, id: u32) -> Option<&mut ContactState> {
+        self.contacts.iter_mut().find(|c| c.id == id)
+    }
+
+    /// The hand's position now, as a point.
+    pub fn hand_point(&self, hand: Hand) -> Point3<f64> {
+        Point3::from(self.observation.hands[hand].pose.position_m)
+    }
+
+    /// Adds a time-stamped note.
+    pub fn note(&mut self, text: impl std::fmt::Display) {
+        let t = self.observation.time_s;
+        self.notes.push(format!("[{t:.2} s] {text}"));
+    }
+
+    /// The table height (the map's floor), m.
+    pub fn table_z_m(&self) -> f64 {
+        self.map.grid().origin_m().z
+    }
+}

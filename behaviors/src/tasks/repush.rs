@@ -1,0 +1,109 @@
+//! `Repush`: go round the object and push it again on a new side.
+
+use handsight_planning::{estimate_object_centre, RepushOutcome};
+use nalgebra::{Isometry3, Translation3, Unit};
+
+use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
+use crate::skills::PathFollower;
+use crate::tree::leaves::StatefulAction;
+use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
+
+use super::arm_task_poll::{halt_arm_task, poll_arm_task};
+use super::task_context::{contact_port, hand_port, need, read_contact, read_hand};
+
+/// Plans the next re-push (paper 003: translate the hand tangentially
+/// round the estimated object centre, then push along the new normal),
+/// moves the hand there, pushes, and has the push classified.
+///
+/// - SUCCESS: the re-push was classified; the contact's belief is updated.
+/// - FAILURE: `max_repushes` re-pushes already made at this contact, no
+///   free side left, or the motion failed.
+/// - RUNNING: moving round or pushing.
+/// - halted: the hand stops (zero twist) where it is.
+///
+/// Ports: `hand` (string: left | right), `contact` (int), `max_repushes`
+/// (int, default the mission's `runtime.max_repushes`, paper 003: 3).
+///
+/// ```xml
+/// <Repush hand="left" contact="{contact}"/>
+/// ```
+pub struct Repush {
+    /// The mission, when built by one.
+    pub handle: Option<MissionHandle>,
+}
+
+/// Its ports.
+pub fn ports() -> Vec<PortSpec> {
+    vec![
+        hand_port(),
+        contact_port(),
+        PortSpec::input::<i64>(
+            "max_repushes",
+            "re-pushes allowed per contact after the first push",
+        )
+        .default_value("{max_repushes}"),
+    ]
+}
+
+impl StatefulAction for Repush {
+    fn on_start(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
+        let hand = read_hand(ctx)?;
+        let id = read_contact(ctx)?;
+        let max: i64 = ctx.input("max_repushes")?;
+        let mut w = need(&self.handle, "Repush")?.lock();
+        let here = w.hand_point(hand);
+        let orientation = w.observation.hands[hand].pose.orientation;
+        let regions = w.map.collision_regions();
+        let region = w.map.arm_region(arm_of(hand));
+        let planning = w.spec.planning.clone();
+        let skills = w.spec.runtime.skills.clone();
+        let Some(c) = w.contact_mut(id) else {
+            return Err(NodeError::new(format!("Repush: no contact {id}")));
+        };
+        if c.pushes.len() as i64 > max {
+            return Ok(NodeStatus::Failure);
+        }
+        let (Some(planner), Some(last)) = (c.repush.as_mut(), c.pushes.last()) else {
+            return Ok(NodeStatus::Failure);
+        };
+        let normal = Unit::new_normalize(-last.direction);
+        let k = c.points_m.len().min(200);
+        let Ok(centre) =
+            estimate_object_centre(&c.points_m[c.points_m.len() - k..], &normal, &planning.push)
+        else {
+            return Ok(NodeStatus::Failure);
+        };
+        let allowed = Some([region.min_xy_m, region.max_xy_m]);
+        let plan = match planner.next(&here, &centre, &regions, allowed) {
+            Ok(RepushOutcome::Planned(plan)) => plan,
+            _ => return Ok(NodeStatus::Failure),
+        };
+        let waypoints: Vec<Isometry3<f64>> = plan
+            .reposition_m
+            .iter()
+            .chain(std::iter::once(&plan.push.start_m))
+            .map(|p| Isometry3::from_parts(Translation3::from(p.coords), orientation))
+            .collect();
+        let path = PathFollower::new(waypoints, skills.transit_speed_m_per_s);
+        let length = path.remaining_length_m(&w.observation.hands[hand].pose);
+        w.arms[hand] = ArmSlot::Task(ArmTask {
+            contact: id,
+            kind: ArmTaskKind::Reposition {
+                path,
+                direction: plan.push.direction().into_inner(),
+                elapsed_s: 0.0,
+                timeout_s: skills.timeout_s(length / skills.transit_speed_m_per_s),
+            },
+            outcome: None,
+        });
+        Ok(NodeStatus::Running)
+    }
+
+    fn on_running(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
+        poll_arm_task(need(&self.handle, "Repush")?, read_hand(ctx)?)
+    }
+
+    fn on_halted(&mut self, ctx: &mut TickCtx<'_>) {
+        halt_arm_task(&self.handle, read_hand(ctx));
+    }
+}

@@ -1,0 +1,155 @@
+//! `VerifyBimanual`: both hands grasp the candidate and classify it
+//! together (paper 003, III-B c).
+
+use handsight_planning::{synthesize_bimanual_grasp, GraspSynthesis};
+use handsight_robot::PerHand;
+
+use handsight_planning::{estimate_object_centre, PushConfig};
+use nalgebra::{Point3, Unit};
+
+use crate::mission::{BimanualKind, BimanualTask, ContactState, MissionHandle};
+use crate::skills::VerificationSqueeze;
+use crate::tree::leaves::StatefulAction;
+use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
+
+use super::task_context::{contact_port, need, read_contact};
+
+/// Contact points the grasp is planned from: the last push's final ones.
+pub const GRASP_CLOUD_POINTS: usize = 300;
+
+/// The contact as it lies now: the last push's final contact points (the
+/// object moved during the push), mirrored through the centre estimated
+/// from them (one hand saw one side; the object is taken as
+/// point-symmetric), so that the grasp's centre and axis come out right.
+fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
+    let k = c.points_m.len().min(GRASP_CLOUD_POINTS);
+    let recent = &c.points_m[c.points_m.len() - k..];
+    let Some(last) = c.pushes.last() else {
+        return recent.to_vec();
+    };
+    let normal = Unit::new_normalize(-last.direction);
+    let Ok(centre) = estimate_object_centre(recent, &normal, push) else {
+        return recent.to_vec();
+    };
+    let mut cloud = recent.to_vec();
+    cloud.extend(
+        recent
+            .iter()
+            .map(|p| Point3::new(2.0 * centre.x - p.x, 2.0 * centre.y - p.y, p.z)),
+    );
+    cloud
+}
+
+/// Synthesises an opposing two-hand grasp from the contact as it lies now
+/// ([`GRASP_CLOUD_POINTS`]; deterministic, narrowest axis first), moves
+/// both hands to it,
+/// closes in to the 0.3 N contact threshold, records both hands and has
+/// the runtime classify the squeeze with both hands' tokens active.
+///
+/// - SUCCESS: verification names the target (object and weight class);
+///   the hands keep squeezing at the threshold force (grip held) for the
+///   grasp that follows.
+/// - FAILURE: verification names something else, no feasible grasp, or
+///   the squeeze failed (timeout, no contact); the grip is released to a
+///   stop: both hands hold still where they are.
+/// - RUNNING: approaching, closing or recording.
+/// - halted: both hands stop where they are (grip neither tightened nor
+///   opened).
+///
+/// Ports: `contact` (int).
+///
+/// ```xml
+/// <VerifyBimanual contact="{candidate}"/>
+/// ```
+pub struct VerifyBimanual {
+    /// The mission, when built by one.
+    pub handle: Option<MissionHandle>,
+}
+
+/// Its ports.
+pub fn ports() -> Vec<PortSpec> {
+    vec![contact_port()]
+}
+
+impl StatefulAction for VerifyBimanual {
+    fn on_start(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
+        let id = read_contact(ctx)?;
+        let mut w = need(&self.handle, "VerifyBimanual")?.lock();
+        let c = w
+            .contact(id)
+            .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
+        let own = c.map_object;
+        let regions: Vec<_> = w
+            .map
+            .collision_regions()
+            .into_iter()
+            .filter(|r| r.object.is_none() || r.object != own)
+            .collect();
+        let cloud = grasp_cloud(c, &w.spec.planning.push);
+        let synthesis =
+            synthesize_bimanual_grasp(&cloud, &regions, w.table_z_m(), &w.spec.planning)
+                .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
+        let planning = &w.spec.planning;
+        let min_touch = planning.hand.half_extents_m[0] + planning.push.assumed_object_radius_m;
+        w.identified = Some(id);
+        let GraspSynthesis::Feasible(grasp) = synthesis else {
+            return Ok(NodeStatus::Failure);
+        };
+        let start = PerHand::new(
+            w.observation.hands.left.pose,
+            w.observation.hands.right.pose,
+        );
+        let squeeze = VerificationSqueeze::from_grasp(
+            &grasp,
+            min_touch,
+            w.table_z_m(),
+            start,
+            &w.spec.control.grasp_closing,
+            &w.spec.runtime.skills,
+        )
+        .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
+        w.bimanual = Some(BimanualTask {
+            contact: id,
+            kind: BimanualKind::Squeeze(Box::new(squeeze)),
+            outcome: None,
+        });
+        Ok(NodeStatus::Running)
+    }
+
+    fn on_running(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
+        let id = read_contact(ctx)?;
+        let mut w = need(&self.handle, "VerifyBimanual")?.lock();
+        let outcome = match &w.bimanual {
+            Some(t) => t.outcome.clone(),
+            None => return Err(NodeError::new("VerifyBimanual: the squeeze vanished")),
+        };
+        match outcome {
+            None => Ok(NodeStatus::Running),
+            Some(Err(_)) => {
+                w.bimanual = None;
+                Ok(NodeStatus::Failure)
+            }
+            Some(Ok(())) => {
+                let target = w.spec.target;
+                let verified = w
+                    .contact(id)
+                    .and_then(|c| c.verification_belief().ok().flatten())
+                    .is_some_and(|b| b.label == target);
+                if !verified {
+                    w.bimanual = None;
+                }
+                Ok(if verified {
+                    NodeStatus::Success
+                } else {
+                    NodeStatus::Failure
+                })
+            }
+        }
+    }
+
+    fn on_halted(&mut self, _ctx: &mut TickCtx<'_>) {
+        if let Some(h) = &self.handle {
+            h.lock().bimanual = None;
+        }
+    }
+}

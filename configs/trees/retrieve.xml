@@ -1,0 +1,131 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!--
+  Tactile hide-and-seek retrieval (paper 003, Fig. 2), the decision flow of
+  handsight's mission. The task nodes are registered by
+  handsight_behaviors::tasks::register_task_nodes and documented in
+  behaviors/src/tasks/ (ports, units, return per outcome, what a halt does).
+
+  - Both arms explore in parallel, each in its own region (ArmSearch x 2).
+  - On contact, that arm pushes and classifies; while the confidence is
+    below tau_cls it re-pushes, at most {max_repushes} (3) times.
+  - A non-target is marked as a collision region and that arm resumes its
+    lanes, lifting over it (ExploreLane re-plans over the marked regions).
+  - A confident target ends the Parallel: the other arm is halted (it stops
+    exploring), then both hands verify it; if still the target: force
+    allocation, admittance grasp with the weight-informed grip force, lift
+    10 cm, hold 2 s: retrieved.
+  - If verification rejects it (or the grasp fails), it is marked and both
+    arms resume (the outer retry starts a new attempt).
+  - When neither arm can sweep any more (every reachable voxel explored):
+    not_found.
+
+  Blackboard entries the runtime sets: evidence_policy (max_confidence |
+  fused), confidence_threshold (tau_cls), max_repushes.
+-->
+<root BTCPP_format="4" main_tree_to_execute="Retrieve">
+  <BehaviorTree ID="Retrieve">
+    <RetryUntilSuccessful name="search_again_after_a_rejection" num_attempts="-1">
+      <Fallback name="finished_or_attempt">
+        <Sequence name="not_found">
+          <SearchComplete name="every_reachable_voxel_explored"/>
+          <EndMission name="end_not_found" outcome="not_found"/>
+        </Sequence>
+        <Sequence name="attempt">
+          <Parallel name="bimanual_exploration" success_count="1" failure_count="1">
+            <SubTree ID="ArmSearch" name="left_arm" hand="left" candidate="{candidate}" evidence_policy="{evidence_policy}" confidence_threshold="{confidence_threshold}" max_repushes="{max_repushes}"/>
+            <SubTree ID="ArmSearch" name="right_arm" hand="right" candidate="{candidate}" evidence_policy="{evidence_policy}" confidence_threshold="{confidence_threshold}" max_repushes="{max_repushes}"/>
+            <WatchSearch name="until_neither_arm_can_sweep"/>
+          </Parallel>
+          <Fallback name="retrieve_or_reject">
+            <Sequence name="verify_grasp_lift">
+              <VerifyBimanual name="bimanual_verification" contact="{candidate}"/>
+              <AllocateGraspForce name="force_allocation" contact="{candidate}" grip_force_left_n="{grip_force_left_n}" grip_force_right_n="{grip_force_right_n}"/>
+              <GraspLiftHold name="grasp_lift_10cm_hold_2s" contact="{candidate}"/>
+              <EndMission name="end_retrieved" outcome="retrieved"/>
+            </Sequence>
+            <ForceFailure name="search_on">
+              <MarkNonTarget name="mark_rejected" contact="{candidate}"/>
+            </ForceFailure>
+          </Fallback>
+        </Sequence>
+      </Fallback>
+    </RetryUntilSuccessful>
+  </BehaviorTree>
+
+  <BehaviorTree ID="ArmSearch">
+    <RetryUntilSuccessful name="next_contact" num_attempts="-1">
+      <Sequence name="contact">
+        <ExploreLane name="sweep_lanes" hand="{hand}" contact="{contact}"/>
+        <Fallback name="classify_or_mark">
+          <Sequence name="classify">
+            <PushClassify name="push" hand="{hand}" contact="{contact}"/>
+            <Fallback name="confident_or_out_of_pushes">
+              <IsConfident name="confident" contact="{contact}"/>
+              <RetryUntilSuccessful name="re_pushes" num_attempts="{max_repushes}">
+                <Sequence name="re_push">
+                  <Repush name="repush" hand="{hand}" contact="{contact}"/>
+                  <IsConfident name="confident_now" contact="{contact}"/>
+                </Sequence>
+              </RetryUntilSuccessful>
+              <AlwaysSuccess name="keep_the_belief_as_it_is"/>
+            </Fallback>
+            <IsTarget name="is_target" contact="{contact}"/>
+            <SetBlackboard name="candidate" value="{contact}" output_key="candidate"/>
+          </Sequence>
+          <ForceFailure name="resume_lanes">
+            <MarkNonTarget name="mark_non_target" contact="{contact}"/>
+          </ForceFailure>
+        </Fallback>
+      </Sequence>
+    </RetryUntilSuccessful>
+  </BehaviorTree>
+
+  <TreeNodesModel>
+    <Action ID="AllocateGraspForce">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+      <output_port name="grip_force_left_n" type="double">left hand normal force, N</output_port>
+      <output_port name="grip_force_right_n" type="double">right hand normal force, N</output_port>
+    </Action>
+    <Action ID="EndMission">
+      <input_port name="outcome" type="std::string">retrieved | not_found</input_port>
+      <input_port name="reason" type="std::string" default="">why, for the report</input_port>
+    </Action>
+    <Action ID="ExploreLane">
+      <input_port name="hand" type="std::string">which arm: left | right</input_port>
+      <output_port name="contact" type="int">the id of the contact met</output_port>
+    </Action>
+    <Action ID="GraspLiftHold">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+    </Action>
+    <Condition ID="IsConfident">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+      <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
+      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of every window posterior, uniform prior)</input_port>
+    </Condition>
+    <Condition ID="IsTarget">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+      <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
+      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of every window posterior, uniform prior)</input_port>
+    </Condition>
+    <Action ID="MarkNonTarget">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of every window posterior, uniform prior)</input_port>
+    </Action>
+    <Action ID="PushClassify">
+      <input_port name="hand" type="std::string">which arm: left | right</input_port>
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+    </Action>
+    <Action ID="Repush">
+      <input_port name="hand" type="std::string">which arm: left | right</input_port>
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+      <input_port name="max_repushes" type="int" default="{max_repushes}">re-pushes allowed per contact after the first push</input_port>
+    </Action>
+    <Condition ID="SearchComplete">
+    </Condition>
+    <Action ID="VerifyBimanual">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+    </Action>
+    <Action ID="WatchSearch">
+    </Action>
+  </TreeNodesModel>
+</root>
