@@ -4,6 +4,9 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+mod dataset;
+mod dataset_command;
+mod eval_command;
 mod forces;
 // MissionRecording is written by `handsight run` once the runtime is wired.
 #[allow(dead_code, unused_imports)]
@@ -11,6 +14,7 @@ mod recording;
 mod replay_command;
 mod sim_command;
 mod sim_node_command;
+mod train_command;
 mod tree_command;
 // Mission run and campaign (until `Mission` lands they are not wired).
 #[allow(dead_code, unused_imports)]
@@ -46,6 +50,15 @@ enum Command {
     Sim(sim_command::SimCommand),
     /// The simulator as a ROS 2 robot node (wall-clock, sensors at 100 Hz).
     SimNode(sim_node_command::SimNodeArgs),
+    /// Classifier training data: simulate and record pushes and squeezes.
+    #[command(subcommand)]
+    Dataset(dataset_command::DatasetCommand),
+    /// Train the learned classifier on a generated data set.
+    #[command(subcommand)]
+    Train(train_command::TrainCommand),
+    /// Evaluate a trained classifier on a data set.
+    #[command(subcommand)]
+    Eval(eval_command::EvalCommand),
 }
 
 fn main() -> ExitCode {
@@ -56,5 +69,8 @@ fn main() -> ExitCode {
         Command::Replay(args) => replay_command::run(args),
         Command::Sim(command) => sim_command::run(command),
         Command::SimNode(args) => sim_node_command::run(args),
+        Command::Dataset(command) => dataset_command::run(command),
+        Command::Train(command) => train_command::run(command),
+        Command::Eval(command) => eval_command::run(command),
     }
 }

@@ -10,8 +10,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
+use handsight_behaviors::mission::SkinBaseline;
 use handsight_bridge::mcap::sample::write_sample_mission;
 use handsight_bridge::mcap::{summarize, Recorder, RecorderOptions, RecordingReader};
+use handsight_robot::Observation;
 
 use crate::recording::rerun_perception::{
     classifier_for, rerun_beliefs, RerunReport, CONFIDENCE_TOLERANCE,
@@ -31,6 +33,11 @@ pub struct ReplayArgs {
     /// one the recording names.
     #[arg(long, value_name = "DIR")]
     model: Option<PathBuf>,
+    /// With --rerun-perception: the time constant of the skin force
+    /// baseline the mission subtracted, s, when the recording's runtime
+    /// configuration does not name it (`skin_baseline_tau_s`).
+    #[arg(long, value_name = "S")]
+    skin_baseline_tau_s: Option<f64>,
     /// Write a synthetic recording of every topic type to FILE instead of
     /// reading it.
     #[arg(long)]
@@ -97,9 +104,44 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
             }
         })?;
     let mut classifier = classifier_for(&metadata, args.model.as_deref(), &file)?;
+    let tau_s = args
+        .skin_baseline_tau_s
+        .or_else(|| metadata.runtime_number("skin_baseline_tau_s"));
+    let rate_hz = metadata.runtime_number("rate_hz");
+    let mut baseline = match (tau_s, rate_hz) {
+        (Some(tau_s), Some(rate_hz)) => {
+            if !(tau_s.is_finite() && tau_s > 0.0 && rate_hz.is_finite() && rate_hz > 0.0) {
+                anyhow::bail!(
+                    "{file}: skin baseline tau {tau_s} s at {rate_hz} Hz: both must be finite and > 0"
+                );
+            }
+            println!("{file}: skin force baseline tau {tau_s} s at {rate_hz} Hz, as the mission");
+            Some((SkinBaseline::new(tau_s), 1.0 / rate_hz))
+        }
+        _ => {
+            println!(
+                "{file}: no skin force baseline (the recording names no skin_baseline_tau_s and \
+                 --skin-baseline-tau-s is not given): frames are classified as recorded"
+            );
+            None
+        }
+    };
+    let mut correct = |obs: Observation| match baseline.as_mut() {
+        Some((filter, dt_s)) => {
+            let mut out = Observation::default();
+            filter.correct(&obs, *dt_s, &mut out);
+            out
+        }
+        None => obs,
+    };
     let mut reader = RecordingReader::open(&args.file)?;
-    rerun_beliefs(&mut reader, &metadata.perception, &mut classifier)
-        .with_context(|| format!("re-running the perception of {file}"))
+    rerun_beliefs(
+        &mut reader,
+        &metadata.perception,
+        &mut classifier,
+        &mut correct,
+    )
+    .with_context(|| format!("re-running the perception of {file}"))
 }
 
 fn rerun_exit(args: &ReplayArgs, report: &RerunReport) -> ExitCode {

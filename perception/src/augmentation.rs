@@ -47,6 +47,11 @@ pub struct AugmentationConfig {
     pub pose_translation: f64,
     /// Standard deviation of the per-window pose rotation, rad.
     pub pose_rotation_rad: f64,
+    /// Probability that a training window keeps only a random non-empty
+    /// subset of its modalities (availability mask), so that the model
+    /// also classifies with modalities missing (0: off).
+    #[serde(default)]
+    pub modality_dropout_probability: f64,
 }
 
 impl Default for AugmentationConfig {
@@ -64,6 +69,7 @@ impl Default for AugmentationConfig {
             skin_max_shift_frames: 2,
             pose_translation: 0.01,
             pose_rotation_rad: 0.02,
+            modality_dropout_probability: 0.0,
         }
     }
 }
@@ -84,6 +90,7 @@ impl AugmentationConfig {
             skin_max_shift_frames: 0,
             pose_translation: 0.0,
             pose_rotation_rad: 0.0,
+            modality_dropout_probability: 0.0,
         }
     }
 
@@ -115,6 +122,10 @@ impl AugmentationConfig {
             (
                 "augmentation.skin_patch_probability",
                 self.skin_patch_probability,
+            ),
+            (
+                "augmentation.modality_dropout_probability",
+                self.modality_dropout_probability,
             ),
         ] {
             if !(0.0..1.0).contains(&v) {
@@ -187,6 +198,20 @@ impl AugmentationConfig {
             pose[3..7].copy_from_slice(&r);
             // A perturbed unit quaternion is never near zero.
             let _ = normalise_quaternion(&mut pose[3..7]);
+        }
+        // Drawn only when enabled, so that configs without it keep their
+        // random streams.
+        if self.modality_dropout_probability > 0.0
+            && rng.random::<f64>() < self.modality_dropout_probability
+        {
+            let subset = rng.random_range(1u32..32);
+            let mut kept = window.availability;
+            for (k, a) in kept.0.iter_mut().enumerate() {
+                *a &= subset & (1 << k) != 0;
+            }
+            if kept.0.iter().any(|&a| a) {
+                window.availability = kept;
+            }
         }
     }
 

@@ -5,7 +5,8 @@
 //! arrive never are). Its contact point is its point in the tactile point
 //! cloud (the cell centre displaced by `rho` along the normal, in the world).
 //! An object is encountered when more than `encounter_cells` cells are in
-//! contact.
+//! contact. Cells whose contact point lies below `min_contact_height_m` feel
+//! the table, not an object, and are left out.
 
 use handsight_robot::{HandObservation, CELLS_PER_HAND};
 use nalgebra::{Unit, Vector3};
@@ -50,8 +51,11 @@ pub fn detect_contacts(
             && (cell.total_force_n() > contact.force_threshold_n
                 || cell.proximity_raw > contact.proximity_threshold);
         if touching {
-            set.cells.push(k);
-            set.points_m.push(point_position_m(&points, k));
+            let point = point_position_m(&points, k);
+            if point.z >= contact.min_contact_height_m {
+                set.cells.push(k);
+                set.points_m.push(point);
+            }
         }
     }
     Ok(set)

@@ -65,7 +65,8 @@ pub use tactile_point_cloud::{
     displacement_m, hand_points, point_position_m, tactile_point_cloud, TactilePointCloud,
 };
 pub use training::{
-    evaluate, train, EpochReport, Example, Metrics, TrainingConfig, TrainingOutcome,
+    evaluate, train, train_with_checkpoints, EpochReport, Example, Metrics, TrainingConfig,
+    TrainingOutcome,
 };
 pub use virtual_wrench::{skin_wrenches, SkinWrenches};
 pub use voting::{majority_vote, ClassVote, Vote, VoteOutcome};

@@ -70,6 +70,16 @@ pub struct ContactConfig {
     /// An object is encountered when more cells than this are in contact
     /// (paper: "exceed a threshold").
     pub encounter_cells: usize,
+    /// Contact points lower than this, m, world frame, are the table top
+    /// (`z = 0`), not an object: a hand sweeping 5 mm above the table sees
+    /// the table with its downward cells (not in the paper, whose
+    /// threshold is tuned on the real skin).
+    #[serde(default = "default_min_contact_height_m")]
+    pub min_contact_height_m: f64,
+}
+
+fn default_min_contact_height_m() -> f64 {
+    0.01
 }
 
 impl Default for ContactConfig {
@@ -78,6 +88,7 @@ impl Default for ContactConfig {
             force_threshold_n: 0.1,
             proximity_threshold: 0.6,
             encounter_cells: 3,
+            min_contact_height_m: default_min_contact_height_m(),
         }
     }
 }
@@ -104,6 +115,13 @@ impl ContactConfig {
                 "contact.encounter_cells",
                 self.encounter_cells,
                 "[0, 87]",
+            ));
+        }
+        if !(-1.0..=1.0).contains(&self.min_contact_height_m) {
+            return Err(bad_config(
+                "contact.min_contact_height_m",
+                self.min_contact_height_m,
+                "[-1, 1]",
             ));
         }
         Ok(())

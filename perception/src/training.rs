@@ -216,6 +216,26 @@ pub fn train(
     validation: &[Example],
     mut on_epoch: impl FnMut(&EpochReport),
 ) -> Result<TrainingOutcome, PerceptionError> {
+    train_with_checkpoints(
+        architecture,
+        augmentation,
+        config,
+        train,
+        validation,
+        |report, _| on_epoch(report),
+    )
+}
+
+/// [`train`], with `on_epoch` also seeing the classifier as it is after
+/// each epoch (to save a checkpoint when the validation loss improved).
+pub fn train_with_checkpoints(
+    architecture: &LearnedConfig,
+    augmentation: &AugmentationConfig,
+    config: &TrainingConfig,
+    train: &[Example],
+    validation: &[Example],
+    mut on_epoch: impl FnMut(&EpochReport, &LearnedClassifier),
+) -> Result<TrainingOutcome, PerceptionError> {
     config.validate()?;
     augmentation.validate()?;
     architecture.validate()?;
@@ -273,7 +293,7 @@ pub fn train(
             train_loss: loss_sum / steps as f64,
             validation,
         };
-        on_epoch(&report);
+        on_epoch(&report, &classifier);
         epochs.push(report);
         let improved = best.as_ref().is_none_or(|(l, _, _)| validation.loss < *l);
         if improved {

@@ -24,6 +24,8 @@ pub fn config_entries(
 ) -> anyhow::Result<BTreeMap<String, String>> {
     let perception = toml::to_string(&spec.perception)
         .context("writing the perception configuration as TOML")?;
+    let runtime =
+        toml::to_string(&spec.runtime).context("writing the runtime configuration as TOML")?;
     Ok(BTreeMap::from([
         ("format".into(), RECORDING_FORMAT.into()),
         ("mission".into(), spec.name.clone()),
@@ -35,6 +37,7 @@ pub fn config_entries(
             serde_json::to_string(&spec.class_names)?,
         ),
         ("perception_toml".into(), perception),
+        ("runtime_toml".into(), runtime),
         ("mission_toml".into(), mission_toml_text.into()),
     ]))
 }
@@ -60,12 +63,24 @@ pub struct RecordingMetadata {
     pub perception: PerceptionConfig,
     /// The mission file's text.
     pub mission_toml: String,
+    /// The runtime configuration as recorded (a TOML table, read field by
+    /// field so that fields added later do not break reading).
+    pub runtime: toml::Table,
     /// The classifier the report names (`learned:<dir>`, `calibrated`),
     /// when the recording has its result record (a crashed run has not).
     pub classifier: Option<String>,
 }
 
 impl RecordingMetadata {
+    /// A number of the recorded runtime configuration, e.g. `rate_hz`.
+    pub fn runtime_number(&self, key: &str) -> Option<f64> {
+        match self.runtime.get(key)? {
+            toml::Value::Float(x) => Some(*x),
+            toml::Value::Integer(i) => Some(*i as f64),
+            _ => None,
+        }
+    }
+
     /// Reads the records; `file` names the recording in errors.
     pub fn from_records(
         records: &[(String, BTreeMap<String, String>)],
@@ -87,6 +102,8 @@ impl RecordingMetadata {
             .with_context(|| format!("{file}: {MISSION_CONFIG_METADATA}.class_names"))?;
         let perception: PerceptionConfig = toml::from_str(entry("perception_toml")?)
             .with_context(|| format!("{file}: {MISSION_CONFIG_METADATA}.perception_toml"))?;
+        let runtime: toml::Table = toml::from_str(entry("runtime_toml")?)
+            .with_context(|| format!("{file}: {MISSION_CONFIG_METADATA}.runtime_toml"))?;
         let classifier = records
             .iter()
             .find(|(n, _)| n == MISSION_RESULT_METADATA)
@@ -96,6 +113,7 @@ impl RecordingMetadata {
             class_names,
             perception,
             mission_toml: entry("mission_toml")?.clone(),
+            runtime,
             classifier,
         })
     }

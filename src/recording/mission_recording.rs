@@ -16,6 +16,7 @@ use handsight_bridge::mcap::topics::{self, hand_topic, MISSION_CONFIG_METADATA};
 use handsight_bridge::mcap::{
     time_s_to_ns, ObservationWriter, Recorder, RecorderOptions, TopicHandle, WORLD_FRAME,
 };
+use handsight_planning::MapSnapshot;
 use handsight_robot::{Hand, PerHand};
 
 use super::belief_messages::belief_messages;
@@ -27,6 +28,26 @@ use super::skin_messages::{hand_cloud, virtual_wrench_messages};
 pub const VIRTUAL_WRENCH_FORCE: &str = "virtual_wrench/force";
 /// Leaf of each hand's proximity virtual wrench topic.
 pub const VIRTUAL_WRENCH_PROXIMITY: &str = "virtual_wrench/proximity";
+
+/// How a mission is recorded. Every default in one place.
+#[derive(Clone, Copy, Debug)]
+pub struct RecordingOptions {
+    /// The MCAP writer's options (zstd chunks of 1 MiB by default).
+    pub recorder: RecorderOptions,
+    /// Least robot time between two recorded voxel maps, s (default 1 s:
+    /// a snapshot holds every observed voxel, so the runtime's 10 Hz would
+    /// make the map most of the file). The last map is always recorded.
+    pub map_period_s: f64,
+}
+
+impl Default for RecordingOptions {
+    fn default() -> Self {
+        Self {
+            recorder: RecorderOptions::default(),
+            map_period_s: 1.0,
+        }
+    }
+}
 
 struct HandTopics {
     cloud: TopicHandle<PointCloud2>,
@@ -49,6 +70,9 @@ pub struct MissionRecording {
     mission: String,
     tree_id: String,
     class_names: Vec<String>,
+    map_period_ns: u64,
+    last_map_ns: Option<u64>,
+    unwritten_map: Option<MapSnapshot>,
     last_time_ns: u64,
     messages: u64,
 }
@@ -62,17 +86,24 @@ impl MissionRecording {
         mission_toml_text: &str,
         spec: &MissionSpec,
     ) -> anyhow::Result<Self> {
-        Self::create_with(path, mission_toml_text, spec, RecorderOptions::default())
+        Self::create_with(path, mission_toml_text, spec, RecordingOptions::default())
     }
 
-    /// As [`create`](Self::create), with the recorder's options.
+    /// As [`create`](Self::create), with the options; refuses a map period
+    /// outside `[0, 3600] s`.
     pub fn create_with(
         path: &Path,
         mission_toml_text: &str,
         spec: &MissionSpec,
-        options: RecorderOptions,
+        options: RecordingOptions,
     ) -> anyhow::Result<Self> {
-        let mut recorder = Recorder::create(path, options)?;
+        if !(0.0..=3600.0).contains(&options.map_period_s) {
+            anyhow::bail!(
+                "recording map_period_s = {}: must be in [0, 3600] s",
+                options.map_period_s
+            );
+        }
+        let mut recorder = Recorder::create(path, options.recorder)?;
         let observations = ObservationWriter::register(&mut recorder)?;
         let mut hand = |hand: Hand| -> anyhow::Result<HandTopics> {
             let name = hand.name();
@@ -110,6 +141,9 @@ impl MissionRecording {
             mission: spec.name.clone(),
             tree_id: spec.tree_id.clone().unwrap_or_default(),
             class_names: spec.class_names.clone(),
+            map_period_ns: (options.map_period_s * 1e9).round() as u64,
+            last_map_ns: None,
+            unwritten_map: None,
             last_time_ns: 0,
             messages: 0,
         })
@@ -164,8 +198,17 @@ impl MissionRecording {
             }
         }
         if let Some(map) = &cycle.map {
-            r.write(&self.map, t, t, &map_markers(map, t))?;
-            self.messages += 1;
+            let due = self
+                .last_map_ns
+                .is_none_or(|last| t >= last.saturating_add(self.map_period_ns));
+            if due {
+                r.write(&self.map, t, t, &map_markers(map, t))?;
+                self.messages += 1;
+                self.last_map_ns = Some(t);
+                self.unwritten_map = None;
+            } else {
+                self.unwritten_map = Some(map.clone());
+            }
         }
         self.last_time_ns = self.last_time_ns.max(t);
         Ok(())
@@ -176,6 +219,11 @@ impl MissionRecording {
     pub fn finish(mut self, report: &MissionReport) -> anyhow::Result<u64> {
         let path = self.path.clone();
         let t = self.last_time_ns;
+        if let Some(map) = self.unwritten_map.take() {
+            self.recorder
+                .write(&self.map, t, t, &map_markers(&map, t))?;
+            self.messages += 1;
+        }
         let msg = OutcomeMsg {
             header: Header::new(t, WORLD_FRAME),
             mission: self.mission.clone(),

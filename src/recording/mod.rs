@@ -16,7 +16,7 @@ mod skin_messages;
 
 pub use map_markers::map_markers;
 pub use metadata::{RecordingMetadata, MISSION_RESULT_METADATA};
-pub use mission_recording::{outcome_result, MissionRecording};
+pub use mission_recording::{outcome_result, MissionRecording, RecordingOptions};
 pub use skin_messages::{hand_cloud, virtual_wrench_messages};
 
 #[cfg(test)]

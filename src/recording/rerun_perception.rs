@@ -129,11 +129,16 @@ pub fn classifier_for(
 }
 
 /// Re-runs every belief of the recording read by `reader` with
-/// `classifier` and the perception configuration `perception`.
+/// `classifier` and the perception configuration `perception`. Each
+/// rebuilt frame, in order, goes through `correct` first: the mission
+/// classifies the skin after its per-cell force baseline is subtracted,
+/// and that baseline follows every frame from the start (pass the
+/// identity for a recording without one).
 pub fn rerun_beliefs<R: Read>(
     reader: &mut RecordingReader<R>,
     perception: &PerceptionConfig,
     classifier: &mut LearnedClassifier,
+    correct: &mut dyn FnMut(Observation) -> Observation,
 ) -> anyhow::Result<RerunReport> {
     let mut assembler = ObservationAssembler::new();
     let mut frames: VecDeque<Observation> = VecDeque::new();
@@ -145,7 +150,7 @@ pub fn rerun_beliefs<R: Read>(
             while frames.front().is_some_and(|f| f.time_s < horizon) {
                 frames.pop_front();
             }
-            frames.push_back(obs);
+            frames.push_back(correct(obs));
             continue;
         }
         if &*message.topic != BELIEFS {

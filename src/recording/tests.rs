@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use handsight_behaviors::mission::{
     BeliefEvent, BeliefStage, ClassName, CycleRecord, MissionOutcome, MissionPhase, MissionReport,
-    MissionSpec, PerArm, RuntimeConfig, SafetyLimits,
+    MissionSpec, PerArm, RuntimeConfig, SafetyLimits, SkinBaseline,
 };
 use handsight_behaviors::tree::{NodeStatus, TransitionRecord};
 use handsight_bridge::mcap::msgs::handsight_msgs::ClassifierBelief;
@@ -209,10 +209,23 @@ fn record_mission(
     classifier_name: &str,
     tamper: usize,
 ) -> Vec<Observation> {
+    record_mission_with(path, classifier, classifier_name, tamper, &mut |o| o)
+}
+
+/// As [`record_mission`], the push classified from the frames after
+/// `correct` (the mission's skin baseline), the raw frames recorded.
+fn record_mission_with(
+    path: &Path,
+    classifier: &mut LearnedClassifier,
+    classifier_name: &str,
+    tamper: usize,
+    correct: &mut dyn FnMut(Observation) -> Observation,
+) -> Vec<Observation> {
     let spec = spec();
     let layout = SkinLayout::tomm_hand();
     let frames: Vec<Observation> = (0..200).map(|i| observation(i, &layout)).collect();
-    let (features, mask) = push_features(&frames[20..170], &spec.perception);
+    let corrected: Vec<Observation> = frames.iter().cloned().map(correct).collect();
+    let (features, mask) = push_features(&corrected[20..170], &spec.perception);
     let push = classify_push(
         classifier,
         &features,
@@ -258,8 +271,8 @@ fn record_mission(
         .unwrap();
     // Per cycle: /tf, 4 per hand (pose, velocity, wrench, skin), 2
     // commands, 3 per hand (cloud, 2 virtual wrenches) = 17; once: 2 cell
-    // frame arrays, 1 transition, 2 belief messages, 1 outcome; 4 maps.
-    assert_eq!(count, 200 * 17 + 2 + 1 + 2 + 1 + 4);
+    // frame arrays, 1 transition, 2 belief messages, 1 outcome; 3 maps.
+    assert_eq!(count, 200 * 17 + 2 + 1 + 2 + 1 + 3);
     frames
 }
 
@@ -290,7 +303,9 @@ fn a_recorded_mission_reads_back_whole() {
     ] {
         assert_eq!(count(topic), 200, "{topic}");
     }
-    assert_eq!(count("/map/voxels"), 4);
+    // Maps came every 0.5 s: recorded at 0 and 1 s (1 s apart at least),
+    // and the last one (1.5 s) at the end.
+    assert_eq!(count("/map/voxels"), 3);
     assert_eq!(count("/perception/beliefs"), 2);
     assert_eq!(count("/tree/transitions"), 1);
     let outcome = summary
@@ -324,6 +339,10 @@ fn a_recorded_mission_reads_back_whole() {
     assert_eq!(metadata.class_names, spec().class_names);
     assert_eq!(metadata.classifier.as_deref(), Some("learned:somewhere"));
     assert_eq!(metadata.mission_toml, "name = \"recording_test\"\n");
+    assert_eq!(
+        metadata.runtime_number("rate_hz"),
+        Some(RuntimeConfig::default().rate_hz)
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -348,7 +367,8 @@ fn the_rerun_reproduces_recorded_beliefs_and_reports_a_tampered_one() {
         let metadata = RecordingMetadata::from_records(probe.metadata(), "test").unwrap();
         let mut loaded = classifier_for(&metadata, None, "test").unwrap();
         let mut reader = RecordingReader::open(path).unwrap();
-        let report = rerun_beliefs(&mut reader, &metadata.perception, &mut loaded).unwrap();
+        let report =
+            rerun_beliefs(&mut reader, &metadata.perception, &mut loaded, &mut |o| o).unwrap();
         assert_eq!(report.checks.len(), 1);
         assert_eq!(report.frames, 200);
         let check = &report.checks[0];
@@ -378,6 +398,7 @@ fn a_calibrated_recording_cannot_be_rerun() {
         class_names: config.class_names.clone(),
         perception: config.perception.clone(),
         mission_toml: String::new(),
+        runtime: toml::Table::new(),
         classifier: Some("calibrated".into()),
     };
     let error = classifier_for(&metadata, None, "run.mcap")
@@ -396,4 +417,44 @@ fn a_calibrated_recording_cannot_be_rerun() {
         .unwrap_err()
         .to_string();
     assert!(error.contains("--model DIR"), "{error}");
+}
+
+#[test]
+fn the_rerun_applies_the_skin_baseline_the_mission_classified_with() {
+    let dir = temp_dir("baseline");
+    let config = PerceptionConfig::default();
+    let layout = SkinLayout::tomm_hand();
+    let frames: Vec<Observation> = (0..200).map(|i| observation(i, &layout)).collect();
+    let model = dir.join("model");
+    let mut classifier = saved_model(&model, &frames[20..170], &config);
+    let name = format!("learned:{}", model.display());
+    let baseline = |tau_s: f64| {
+        let mut filter = SkinBaseline::new(tau_s);
+        move |obs: Observation| {
+            let mut out = Observation::default();
+            filter.correct(&obs, 0.01, &mut out);
+            out
+        }
+    };
+    let path = dir.join("baseline.mcap");
+    record_mission_with(&path, &mut classifier, &name, 0, &mut baseline(2.0));
+    let rerun = |correct: &mut dyn FnMut(Observation) -> Observation| {
+        let mut probe = RecordingReader::open(&path).unwrap();
+        for _ in probe.by_ref() {}
+        let metadata = RecordingMetadata::from_records(probe.metadata(), "test").unwrap();
+        let mut loaded = classifier_for(&metadata, None, "test").unwrap();
+        let mut reader = RecordingReader::open(&path).unwrap();
+        rerun_beliefs(&mut reader, &metadata.perception, &mut loaded, correct).unwrap()
+    };
+    let same = rerun(&mut baseline(2.0));
+    assert_eq!(same.differing(), 0, "{}", same.checks[0]);
+    // Without it (or with another one) the classifier sees other forces.
+    let raw = rerun(&mut |o| o);
+    assert_eq!(raw.differing(), 1, "{}", raw.checks[0]);
+    assert!(
+        raw.checks[0].to_string().contains("confidence"),
+        "{}",
+        raw.checks[0]
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }

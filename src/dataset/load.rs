@@ -1,0 +1,93 @@
+//! Reading a generated data set back: every `*.mcap` in a folder, windows
+//! cut from each segment, grouped by split (the split is the recording's
+//! seed range, stored in its labels).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use handsight_perception::{Example, RepresentationConfig, WindowingConfig};
+use rayon::prelude::*;
+
+use super::{LoadedRecording, SegmentKind, Split};
+
+/// One recording's split, seed and windows (segment index, kind, window).
+type RecordingWindows = (Split, u64, Vec<(usize, SegmentKind, Example)>);
+
+/// One split's windows, with what each came from.
+#[derive(Debug, Default)]
+pub struct SplitExamples {
+    /// The windows.
+    pub examples: Vec<Example>,
+    /// Per window: recording seed, segment index and kind.
+    pub origins: Vec<(u64, usize, SegmentKind)>,
+    /// Recordings read.
+    pub recordings: usize,
+}
+
+/// A data set read back.
+#[derive(Debug, Default)]
+pub struct LoadedSplit {
+    /// Training windows.
+    pub train: SplitExamples,
+    /// Validation windows.
+    pub validation: SplitExamples,
+    /// Test windows.
+    pub test: SplitExamples,
+}
+
+fn recordings_in(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    if !dir.is_dir() {
+        bail!("data set folder {} does not exist", dir.display());
+    }
+    let mut paths: Vec<PathBuf> = std::fs::read_dir(dir)
+        .with_context(|| format!("listing {}", dir.display()))?
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|e| e == "mcap"))
+        .collect();
+    paths.sort();
+    if paths.is_empty() {
+        bail!("data set folder {} holds no .mcap recording", dir.display());
+    }
+    Ok(paths)
+}
+
+/// Reads every recording under `dir` (in parallel) into windows; `keep`
+/// chooses the splits to read.
+pub fn load_split(
+    dir: &Path,
+    representation: &RepresentationConfig,
+    windowing: &WindowingConfig,
+    keep: &[Split],
+) -> anyhow::Result<LoadedSplit> {
+    let paths = recordings_in(dir)?;
+    let read: Vec<Option<RecordingWindows>> = paths
+        .par_iter()
+        .map(|path| {
+            let rec = LoadedRecording::read(path)?;
+            if !keep.contains(&rec.labels.split) {
+                return Ok(None);
+            }
+            let kinds: Vec<SegmentKind> = rec.labels.segments.iter().map(|s| s.kind).collect();
+            let examples = rec
+                .examples(representation, windowing, path)?
+                .into_iter()
+                .map(|(si, e)| (si, kinds[si], e))
+                .collect();
+            Ok(Some((rec.labels.split, rec.labels.seed, examples)))
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut out = LoadedSplit::default();
+    for (split, seed, examples) in read.into_iter().flatten() {
+        let target = match split {
+            Split::Train => &mut out.train,
+            Split::Validation => &mut out.validation,
+            Split::Test => &mut out.test,
+        };
+        target.recordings += 1;
+        for (si, kind, e) in examples {
+            target.origins.push((seed, si, kind));
+            target.examples.push(e);
+        }
+    }
+    Ok(out)
+}

@@ -1,0 +1,19 @@
+//! The training data: seeded simulated recordings of the mission's pushes,
+//! re-pushes and bimanual squeezes over the object catalogue, with
+//! negatives, written as MCAP with their labels, and read back into
+//! labelled classifier windows split by recording seed.
+
+mod config;
+mod episode;
+mod generate;
+mod load;
+mod recording;
+mod report;
+mod scenario;
+
+pub use config::{DatasetConfig, Split};
+pub use generate::generate;
+pub use load::load_split;
+pub use recording::{LoadedRecording, SegmentKind};
+pub use report::{markdown, report, write_report, ClassifierReport};
+pub use scenario::{Configs, Scenario};
