@@ -16,8 +16,8 @@ use clap::Args;
 use handsight_bridge::ros2::{RobotNode, Ros2Config};
 use handsight_sim::{Catalogue, Scene, SimConfig, SimRobot};
 
-/// The longest simulated step after a late cycle, s: a stall is not
-/// simulated in one jump.
+/// The most wall time one cycle simulates, s: the rest of a stall is
+/// dropped, not simulated in one jump.
 const MAX_STEP_S: f64 = 0.05;
 
 /// Arguments of `handsight sim-node`.
@@ -38,7 +38,8 @@ pub struct SimNodeArgs {
     /// The DDS domain, overriding the table and `ROS_DOMAIN_ID`.
     #[arg(long)]
     domain_id: Option<u16>,
-    /// Publishing and stepping rate, Hz, in [10, 1000].
+    /// Publishing and stepping rate, Hz, in [10, 1000]; a cycle that owes
+    /// less than one physics step (2 ms by default) is skipped.
     #[arg(long, default_value_t = 100.0)]
     rate_hz: f64,
     /// Stop after this much wall time, s (default: run until killed).
@@ -98,6 +99,7 @@ fn serve(args: &SimNodeArgs) -> anyhow::Result<ExitCode> {
     };
     let catalogue = Catalogue::load(&args.catalogue)?;
     let scene = Scene::load(&args.scene, &catalogue, config.world.workspace_bounds_m())?;
+    let physics_dt_s = config.world.physics_dt_s;
     let robot = SimRobot::new(config, &scene)?;
     let objects = robot.object_count();
     let mut node = RobotNode::new(ros2, robot)?;
@@ -113,7 +115,11 @@ fn serve(args: &SimNodeArgs) -> anyhow::Result<ExitCode> {
     );
     std::io::stdout().flush().ok();
 
+    // The simulator integrates whole physics steps, so each cycle simulates
+    // the whole steps that fit in the wall time elapsed and carries the
+    // remainder to the next cycle: simulated time keeps to the wall clock.
     let mut last = start;
+    let mut owed_s = 0.0;
     let mut next = start + period;
     let mut cycles: u64 = 0;
     let mut late: u64 = 0;
@@ -126,14 +132,17 @@ fn serve(args: &SimNodeArgs) -> anyhow::Result<ExitCode> {
         if stop_at.is_some_and(|t| now >= t) {
             break;
         }
-        let dt_s = now
-            .duration_since(last)
-            .as_secs_f64()
-            .clamp(1e-4, MAX_STEP_S);
+        owed_s = (owed_s + now.duration_since(last).as_secs_f64()).min(MAX_STEP_S);
         last = now;
+        next += period;
+        let steps = (owed_s / physics_dt_s + 1e-9).floor();
+        if steps < 1.0 {
+            continue;
+        }
+        let dt_s = steps * physics_dt_s;
+        owed_s -= dt_s;
         node.cycle(dt_s)?;
         cycles += 1;
-        next += period;
         if next + period < Instant::now() {
             // More than a period behind: resume the schedule from now.
             late += 1;
