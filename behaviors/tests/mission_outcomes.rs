@@ -1,0 +1,108 @@
+//! Mission outcomes on the simulated robot with the calibrated classifier
+//! at perfect accuracy: a target among non-targets (they are marked and
+//! flown over, the target is retrieved), and an absent target (not found,
+//! with at least 99 % of the reachable voxels explored).
+
+mod mission_common;
+
+use handsight_behaviors::mission::{Mission, MissionOutcome};
+use handsight_perception::WeightClass;
+use handsight_sim::SimRobot;
+use mission_common::*;
+
+#[test]
+fn a_target_among_non_targets_is_retrieved_after_they_are_marked() {
+    let seed = 5;
+    let config = sim_config(seed);
+    let scene = scene(
+        "[[object]]\nname = \"tomato_soup_can\"\nweight = \"light\"\nposition_m = [0.3, 0.15]\n\
+         [[object]]\nname = \"foam_brick\"\nweight = \"light\"\nposition_m = [0.2, -0.15]\n\
+         [[object]]\nname = \"mug\"\nweight = \"light\"\nposition_m = [0.15, 0.2]\n",
+        &config,
+    );
+    let robot = SimRobot::new(config, &scene).unwrap();
+    let mut mission = Mission::new(
+        spec("tomato_soup_can", WeightClass::Light, seed),
+        robot,
+        perfect(seed),
+    )
+    .unwrap();
+    let outcome = run_to_end(&mut mission);
+    let report = mission.report(0.0);
+    eprintln!(
+        "{outcome:?}: {} ({:.1} s simulated, {} contacts)",
+        report.reason,
+        report.sim_time_s,
+        report.contacts.len()
+    );
+    for n in mission.notes() {
+        eprintln!("note: {n}");
+    }
+    assert_eq!(outcome, MissionOutcome::Retrieved, "{}", report.reason);
+    let marked: Vec<_> = report
+        .contacts
+        .iter()
+        .filter(|c| !c.taken_as_target)
+        .map(|c| c.belief.label.object.clone())
+        .collect();
+    eprintln!("non-targets met: {marked:?}");
+    assert!(!marked.is_empty(), "no non-target was met");
+    assert!(marked.iter().all(|m| m != "tomato_soup_can"));
+    let map = mission.map_snapshot();
+    assert!(
+        map.objects.iter().any(|o| !o.is_target),
+        "no non-target marked in the map"
+    );
+    let truth = mission.robot().ground_truth();
+    let can = truth
+        .objects
+        .iter()
+        .find(|o| o.name == "tomato_soup_can")
+        .unwrap();
+    assert!(
+        can.pose.translation.z > 0.13,
+        "can at z = {}",
+        can.pose.translation.z
+    );
+}
+
+#[test]
+fn an_absent_target_is_not_found_with_at_least_99_percent_coverage() {
+    let seed = 6;
+    let config = sim_config(seed);
+    let scene = scene(
+        "[[object]]\nname = \"mug\"\nweight = \"light\"\nposition_m = [0.25, -0.15]\n",
+        &config,
+    );
+    let robot = SimRobot::new(config, &scene).unwrap();
+    let mut mission = Mission::new(
+        spec("tomato_soup_can", WeightClass::Light, seed),
+        robot,
+        perfect(seed),
+    )
+    .unwrap();
+    let outcome = run_to_end(&mut mission);
+    let report = mission.report(0.0);
+    eprintln!(
+        "{outcome:?}: {} ({:.1} s simulated, coverage {:.4} / {:.4}, total {:.4})",
+        report.reason,
+        report.sim_time_s,
+        report.coverage.left,
+        report.coverage.right,
+        report.coverage_total
+    );
+    for n in mission.notes() {
+        eprintln!("note: {n}");
+    }
+    assert_eq!(outcome, MissionOutcome::NotFound, "{}", report.reason);
+    assert!(report.coverage.left >= 0.99 && report.coverage.right >= 0.99);
+    assert!(report.coverage_total >= 0.99);
+    // The mug may be met again after a push moved it out of its marked
+    // region; every contact is the mug, none is taken for the target.
+    assert!(!report.contacts.is_empty());
+    assert!(report
+        .contacts
+        .iter()
+        .all(|c| c.belief.label.object == "mug" && !c.taken_as_target));
+    assert!(report.identified.is_none());
+}
