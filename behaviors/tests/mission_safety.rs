@@ -109,7 +109,8 @@ fn an_interrupt_mid_run_aborts_and_leaves_no_hand_moving() {
 
 #[test]
 fn each_safety_limit_aborts_with_a_reason_naming_it() {
-    let cases: [(&str, Box<dyn Fn(&mut MissionSpec)>); 3] = [
+    type Edit = Box<dyn Fn(&mut MissionSpec)>;
+    let cases: [(&str, Edit); 3] = [
         (
             "limits.max_skin_cell_force_n",
             Box::new(|s| s.limits.max_skin_cell_force_n = 0.15),
