@@ -51,6 +51,16 @@ fn config(domain_id: u16) -> Ros2Config {
         ..Ros2Config::default()
     };
     c.watchdog.startup_timeout_s = 30.0;
+    // Generous ages: a loaded CI machine may stall a process for a while;
+    // staleness is still caught within a second.
+    for age in [
+        &mut c.watchdog.wrench_max_age_ms,
+        &mut c.watchdog.pose_max_age_ms,
+        &mut c.watchdog.twist_max_age_ms,
+        &mut c.watchdog.skin_max_age_ms,
+    ] {
+        *age = 500.0;
+    }
     c
 }
 

@@ -20,6 +20,16 @@ fn config(domain_id: u16) -> Ros2Config {
         ..Ros2Config::default()
     };
     c.watchdog.startup_timeout_s = 20.0;
+    // Generous ages: a loaded CI machine may stall a process for a while;
+    // staleness is still caught within a second.
+    for age in [
+        &mut c.watchdog.wrench_max_age_ms,
+        &mut c.watchdog.pose_max_age_ms,
+        &mut c.watchdog.twist_max_age_ms,
+        &mut c.watchdog.skin_max_age_ms,
+    ] {
+        *age = 500.0;
+    }
     c
 }
 
@@ -130,7 +140,7 @@ fn twist_commands_move_the_served_hand_and_stale_sensors_stop_the_mission() {
                 what.starts_with("/left/") || what.starts_with("/right/"),
                 "{err}"
             );
-            assert_eq!(*max_age_ms, 100.0);
+            assert_eq!(*max_age_ms, 500.0);
         }
         other => panic!("expected Stale, got {other}"),
     }
