@@ -324,4 +324,31 @@ mod tests {
             .to_string()
             .contains("skin_patch_probability"));
     }
+
+    #[test]
+    fn modality_dropout_keeps_a_non_empty_subset() {
+        let frames = vec![FrameFeatures::default(); 10];
+        let w = Window::from_frames(&frames, [true; CELLS], Availability::all()).unwrap();
+        let config = AugmentationConfig {
+            modality_dropout_probability: 0.5,
+            ..AugmentationConfig::none()
+        };
+        config.validate().unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let mut changed = 0;
+        for _ in 0..200 {
+            let mut x = w.clone();
+            config.apply(&mut x, &mut rng);
+            assert!(x.availability.0.iter().any(|&a| a));
+            changed += (x.availability != w.availability) as usize;
+        }
+        // p = 0.5 and 30 of the 31 subsets differ from all five.
+        assert!((70..=125).contains(&changed), "{changed} of 200 changed");
+        let bad = AugmentationConfig {
+            modality_dropout_probability: 1.0,
+            ..AugmentationConfig::default()
+        };
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("modality_dropout_probability"), "{e}");
+    }
 }

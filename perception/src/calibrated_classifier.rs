@@ -59,9 +59,11 @@ impl Default for CalibratedConfig {
             object_accuracy: 0.786,
             weight_accuracy: 0.757,
             joint_accuracy: 0.614,
-            // Indices in the object catalogue's order; the catalogue (sim,
-            // configs/) names them. Until it lands: 0/1 bowl/cup, 2/3 two boxes.
-            lookalike_pairs: vec![[0, 1], [2, 3]],
+            // Indices in configs/objects.toml's order: cracker_box/sugar_box
+            // and gelatin_box/pudding_box (boxes of one shape family),
+            // bowl/plastic_cup (tapered round vessels), tennis_ball/baseball
+            // (balls within 5 mm of radius).
+            lookalike_pairs: vec![[4, 5], [12, 8], [21, 22], [19, 27]],
             lookalike_share: 0.5,
             confidence_right: [0.85, 1.0],
             confidence_wrong: [0.5, 0.95],

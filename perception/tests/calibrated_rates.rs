@@ -38,10 +38,10 @@ fn rates(config: CalibratedConfig, seed: u64, draws: usize) -> (f64, f64, f64, u
         obj += ok_o as usize;
         wt += ok_w as usize;
         joint += (ok_o && ok_w) as usize;
-        // Truth 0 pairs with 1 in the default config.
-        if truth.object == 0 && !ok_o {
+        // Bowl (12) pairs with the plastic cup (8) in the default config.
+        if truth.object == 12 && !ok_o {
             wrong_on_paired += 1;
-            lookalike += (o.class == 1) as usize;
+            lookalike += (o.class == 8) as usize;
         }
     }
     let n = draws as f64;

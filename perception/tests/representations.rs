@@ -148,6 +148,21 @@ fn contacts_normal_and_object_centre() {
     let set = detect_contacts(&h, &contact, &representation).unwrap();
     assert_eq!(set.cells, vec![0, 1, 2, 3, 32]);
     assert!(set.object_encountered(&contact), "5 > 3 cells");
+    // The same hand at the table: contact points below min_contact_height_m
+    // (1 cm) are the table and are left out. Hand z is world z here, and no
+    // point is more than 4.5 cm above the hand origin.
+    let mut low = h.clone();
+    low.pose.position_m.z = -0.05;
+    let on_table = detect_contacts(&low, &contact, &representation).unwrap();
+    assert!(on_table.cells.is_empty(), "{:?}", on_table.cells);
+    let mut keep_low = contact.clone();
+    keep_low.min_contact_height_m = -1.0;
+    let all = detect_contacts(&low, &keep_low, &representation).unwrap();
+    assert_eq!(all.cells, vec![0, 1, 2, 3, 32]);
+    let mut bad = contact.clone();
+    bad.min_contact_height_m = f64::NAN;
+    let e = bad.validate().unwrap_err().to_string();
+    assert!(e.contains("contact.min_contact_height_m"), "{e}");
     let mut fewer = set.clone();
     fewer.cells.truncate(3);
     assert!(!fewer.object_encountered(&contact));
