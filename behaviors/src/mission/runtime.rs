@@ -19,8 +19,6 @@ use super::{
     MissionSpec, SkinBaseline,
 };
 
-/// Time constant of the skin force baselines, s.
-const SKIN_BASELINE_TAU_S: f64 = 2.0;
 use crate::skills::{planner_pose, safe_stop};
 use crate::tasks::register_task_nodes;
 use crate::tree::value::CustomValue;
@@ -141,6 +139,7 @@ impl<R: Robot> Mission<R> {
             coverage: PerHand::default(),
             pushes: 0,
         };
+        let baseline = SkinBaseline::new(spec.runtime.skin_baseline_tau_s);
         Ok(Self {
             spec,
             robot,
@@ -158,7 +157,7 @@ impl<R: Robot> Mission<R> {
             paths: PerHand::default(),
             path_length_m: PerHand::default(),
             last_position: PerHand::default(),
-            baseline: SkinBaseline::new(SKIN_BASELINE_TAU_S),
+            baseline,
             corrected: Observation::default(),
         })
     }

@@ -30,6 +30,10 @@ pub struct RuntimeConfig {
     /// long, s: proximity contact on two or three cells that persists is an
     /// object the hand is pushing along.
     pub encounter_persist_s: f64,
+    /// Time constant of the per-cell skin force baselines, s: while a cell
+    /// sees no surface its reading is taken as its offset and followed
+    /// with this time constant (see `SkinBaseline`).
+    pub skin_baseline_tau_s: f64,
     /// The skills' speeds, gains, tolerances and durations.
     pub skills: SkillsConfig,
 }
@@ -44,6 +48,7 @@ impl Default for RuntimeConfig {
             table_contact_band_m: 0.012,
             encounter_force_n: 0.3,
             encounter_persist_s: 0.2,
+            skin_baseline_tau_s: 2.0,
             skills: SkillsConfig::default(),
         }
     }
@@ -99,6 +104,15 @@ impl RuntimeConfig {
             return Err(format!(
                 "runtime.encounter_persist_s = {}: must be in [0, 10]",
                 self.encounter_persist_s
+            ));
+        }
+        if !(self.skin_baseline_tau_s.is_finite()
+            && self.skin_baseline_tau_s > 0.0
+            && self.skin_baseline_tau_s <= 3600.0)
+        {
+            return Err(format!(
+                "runtime.skin_baseline_tau_s = {}: must be in (0, 3600]",
+                self.skin_baseline_tau_s
             ));
         }
         self.skills.validate().map_err(|e| e.to_string())

@@ -1,0 +1,118 @@
+//! The classification flow with the calibrated classifier: a low-confidence
+//! push leads to re-pushes, never more than three per contact (and the
+//! fused evidence policy becomes confident sooner); a confident
+//! single-hand error is caught by the bimanual verification.
+
+mod mission_common;
+
+use handsight_behaviors::mission::{Mission, MissionClassifier, MissionOutcome};
+use handsight_perception::{CalibratedClassifier, CalibratedConfig, FusionRule, WeightClass};
+use handsight_sim::SimRobot;
+use mission_common::*;
+
+const LONE_CAN: &str =
+    "[[object]]\nname = \"tomato_soup_can\"\nweight = \"light\"\nposition_m = [0.25, 0.15]\n";
+
+/// Right every time, but only 0.6-0.8 confident: below tau_cls = 0.9.
+fn unsure(seed: u64) -> MissionClassifier<SimRobot> {
+    MissionClassifier::Calibrated {
+        single_hand: calibrated(1.0, [0.6, 0.8], seed),
+        verification: calibrated(1.0, [0.95, 1.0], seed + 1),
+        truth: Box::new(SimTruth),
+    }
+}
+
+fn run(policy: FusionRule, seed: u64) -> Mission<SimRobot> {
+    let config = sim_config(seed);
+    let scene = scene(LONE_CAN, &config);
+    let robot = SimRobot::new(config, &scene).unwrap();
+    let mut spec = spec("tomato_soup_can", WeightClass::Light, seed);
+    spec.evidence_policy = policy;
+    spec.limits.time_limit_s = 200.0;
+    let mut m = Mission::new(spec, robot, unsure(seed)).unwrap();
+    run_to_end(&mut m);
+    m
+}
+
+#[test]
+fn low_confidence_pushes_lead_to_re_pushes_never_more_than_three_per_contact() {
+    let m = run(FusionRule::MaxConfidence, 41);
+    let report = m.report(0.0);
+    let pushes: Vec<usize> = report.contacts.iter().map(|c| c.pushes.len()).collect();
+    eprintln!(
+        "max_confidence: {:?}: {}; pushes per contact {pushes:?}",
+        report.outcome, report.reason
+    );
+    assert!(!pushes.is_empty());
+    assert!(pushes.iter().all(|&p| (1..=4).contains(&p)), "{pushes:?}");
+    assert!(pushes.iter().any(|&p| p > 1), "no re-push: {pushes:?}");
+    // The paper's rule never reaches 0.9 from pushes at most 0.8 confident:
+    // nothing is taken for the target.
+    assert!(report.contacts.iter().all(|c| !c.taken_as_target));
+    assert_ne!(report.outcome, MissionOutcome::Retrieved);
+}
+
+#[test]
+fn the_fused_policy_becomes_confident_from_unsure_pushes_and_retrieves() {
+    let m = run(FusionRule::Fused, 42);
+    let report = m.report(0.0);
+    let pushes: Vec<usize> = report.contacts.iter().map(|c| c.pushes.len()).collect();
+    eprintln!(
+        "fused: {:?}: {}; pushes per contact {pushes:?}",
+        report.outcome, report.reason
+    );
+    assert_eq!(
+        report.outcome,
+        MissionOutcome::Retrieved,
+        "{}",
+        report.reason
+    );
+    assert!(pushes.iter().all(|&p| p <= 4), "{pushes:?}");
+    let id = report.identified.as_ref().unwrap();
+    assert!(id.single_hand.object_confidence >= 0.9);
+}
+
+#[test]
+fn verification_catches_a_confident_single_hand_error() {
+    let seed = 43;
+    let config = sim_config(seed);
+    // A master chef can; the single hand takes it for its look-alike, the
+    // target tomato soup can (right weight), 95-100 % sure.
+    let scene = scene(
+        "[[object]]\nname = \"master_chef_can\"\nweight = \"light\"\nposition_m = [0.25, 0.15]\n",
+        &config,
+    );
+    let robot = SimRobot::new(config, &scene).unwrap();
+    let wrong = CalibratedClassifier::new(
+        CalibratedConfig {
+            object_accuracy: 0.0,
+            weight_accuracy: 1.0,
+            joint_accuracy: 0.0,
+            lookalike_pairs: vec![[class_of("tomato_soup_can"), class_of("master_chef_can")]],
+            lookalike_share: 1.0,
+            confidence_right: [0.95, 1.0],
+            confidence_wrong: [0.95, 1.0],
+        },
+        seed,
+    )
+    .unwrap();
+    let classifier = MissionClassifier::Calibrated {
+        single_hand: wrong,
+        verification: calibrated(1.0, [0.95, 1.0], seed + 1),
+        truth: Box::new(SimTruth),
+    };
+    let mut spec = spec("tomato_soup_can", WeightClass::Light, seed);
+    spec.limits.time_limit_s = 200.0;
+    let mut m = Mission::new(spec, robot, classifier).unwrap();
+    let outcome = run_to_end(&mut m);
+    let report = m.report(0.0);
+    eprintln!("{outcome:?}: {}", report.reason);
+    let c = &report.contacts[0];
+    assert!(c.taken_as_target, "{c:?}");
+    assert_eq!(c.belief.label.object, "tomato_soup_can");
+    let v = c.verification.as_ref().expect("verified");
+    assert_eq!(v.label.object, "master_chef_can");
+    assert_eq!(outcome, MissionOutcome::NotFound, "{}", report.reason);
+    let can = &m.robot().ground_truth().objects[0];
+    assert!(can.pose.translation.z < 0.1, "the wrong can was lifted");
+}
