@@ -16,16 +16,13 @@ mod sim_command;
 mod sim_node_command;
 mod train_command;
 mod tree_command;
-// Mission run and campaign (until `Mission` lands they are not wired).
-#[allow(dead_code, unused_imports)]
+// `handsight run` and `handsight campaign`.
 mod campaign;
-#[allow(dead_code, unused_imports)]
+mod interrupt;
 mod mission_file;
-#[allow(dead_code, unused_imports)]
+mod run_command;
 mod status_line;
-#[allow(dead_code, unused_imports)]
 mod summary_svg;
-#[allow(dead_code, unused_imports)]
 mod truth_source;
 
 /// handsight: robot task-level control with behaviour trees.
@@ -38,6 +35,11 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run a tactile retrieval mission (MISSION.toml) on the simulator or
+    /// a ROS 2 robot; writes report.json, recording.mcap and summary.svg.
+    Run(run_command::RunArgs),
+    /// Run many missions on seeded random scenes (or merge shards).
+    Campaign(campaign::CampaignArgs),
     /// Behaviour trees: run, check or show a BehaviorTree.CPP v4 XML file.
     #[command(subcommand)]
     Tree(tree_command::TreeCommand),
@@ -64,6 +66,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match cli.command {
+        Command::Run(args) => run_command::run(args),
+        Command::Campaign(args) => campaign::run(args),
         Command::Tree(command) => tree_command::run(command),
         Command::Forces(args) => forces::run(args),
         Command::Replay(args) => replay_command::run(args),

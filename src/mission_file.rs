@@ -426,16 +426,30 @@ impl LoadedMission {
         })
     }
 
-    /// The target's names, as the user wrote them.
-    pub fn target_names(&self) -> (String, String) {
-        (
-            self.spec.class_names[self.spec.target.object].clone(),
-            self.spec.target.weight.name().to_string(),
-        )
+    /// Checks the planner's map covers the simulator's workspace (the same
+    /// xy box, to a voxel): otherwise the search sweeps where no object can
+    /// stand. The error names both files' fields.
+    pub fn check_sim_frame(&self) -> anyhow::Result<()> {
+        let [x0, x1, y0, y1] = self.sim.world.workspace_bounds_m();
+        let map = &self.spec.planning.map;
+        let (mx0, my0) = (map.origin_m[0], map.origin_m[1]);
+        let (mx1, my1) = (mx0 + map.extent_m[0], my0 + map.extent_m[1]);
+        let tol = map.voxel_size_m;
+        let same = |a: f64, b: f64| (a - b).abs() <= tol;
+        if !(same(mx0, x0) && same(mx1, x1) && same(my0, y0) && same(my1, y1)) {
+            bail!(
+                "{}: configs.planning map.origin_m/extent_m cover x [{mx0}, {mx1}] y [{my0}, {my1}] m \
+                 but configs.sim world.workspace_size_m is x [{x0}, {x1}] y [{y0}, {y1}] m: the map \
+                 must cover the simulated workspace (to {tol} m)",
+                self.path.display()
+            );
+        }
+        Ok(())
     }
 
     /// Builds the scene: reads the file, or draws the random scatter.
     pub fn build_scene(&self) -> anyhow::Result<Scene> {
+        self.check_sim_frame()?;
         let bounds = self.sim.world.workspace_bounds_m();
         match &self.scene {
             SceneChoice::File(f) => Scene::load(f, &self.catalogue, bounds)

@@ -39,11 +39,6 @@ impl StatusLine {
         }
     }
 
-    /// Whether it draws at all.
-    pub fn enabled(&self) -> bool {
-        self.enabled
-    }
-
     /// The text for one cycle (also keeps the latest belief); `class_names`
     /// names the object indices.
     pub fn text(&mut self, cycle: &CycleRecord, class_names: &[String]) -> String {

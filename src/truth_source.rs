@@ -3,7 +3,11 @@
 //! mission against the simulator (which object rose, what each contact
 //! really was). Only the command line over the simulator reads it.
 
-use handsight_behaviors::mission::{ClassName, GroundTruthScore, MissionOutcome, MissionReport};
+use std::collections::BTreeMap;
+
+use handsight_behaviors::mission::{
+    ClassName, GroundTruthScore, MissionOutcome, MissionReport, TruthSource,
+};
 use handsight_perception::{Label, WeightClass, NEGATIVE_OBJECT};
 use handsight_sim::{Catalogue, GroundTruth, ObjectShape, SimRobot};
 use nalgebra::{Point3, Vector3};
@@ -16,6 +20,9 @@ pub const LIFTED_RISE_M: f64 = 0.05;
 /// How far from a contact's estimated centre the true object's surface may
 /// be for the contact to be that object, m.
 pub const CONTACT_MATCH_RADIUS_M: f64 = 0.06;
+/// How far from where a contact's first push began (the hand origin, the
+/// palm touching the object) the object's surface may be, m.
+pub const PUSH_MATCH_RADIUS_M: f64 = 0.08;
 
 /// Ground truth over a [`SimRobot`]: class indices by catalogue order.
 #[derive(Clone, Debug)]
@@ -88,7 +95,8 @@ impl SimTruth {
         }
     }
 
-    /// Fills `report.ground_truth` from the world at the start and now, and
+    /// Fills `report.ground_truth` from the world at the start, when each
+    /// contact was first classified (`contact_worlds`) and now, and
     /// turns a `retrieved` whose lifted object is not the target into
     /// `wrong_object` (and one where nothing rose into `aborted`, saying so).
     pub fn score(
@@ -96,6 +104,7 @@ impl SimTruth {
         report: &mut MissionReport,
         start: &GroundTruth,
         end: &GroundTruth,
+        contact_worlds: &BTreeMap<u32, GroundTruth>,
         target: Label,
     ) {
         let target_present = (0..start.objects.len()).any(|i| self.label_of(start, i) == target);
@@ -111,14 +120,32 @@ impl SimTruth {
                 rise(a).total_cmp(&rise(b))
             })
             .map(|i| self.label_of(end, i));
-        // Contacts are matched against the world at the start: objects move
-        // when pushed, but the map's centre estimate is where they were met.
+        // A contact is the object near its estimated centre, or near where
+        // its first push began (the hand touching it), in the world as it
+        // was when the contact was first classified (pushes move objects),
+        // else at the start.
         let contacts: Vec<(u32, ClassName)> = report
             .contacts
             .iter()
             .map(|c| {
-                let l = self.label_near_truth(start, c.centre_m, CONTACT_MATCH_RADIUS_M);
-                (c.id, self.class_name(l))
+                let mut worlds: Vec<&GroundTruth> = Vec::new();
+                worlds.extend(contact_worlds.get(&c.id));
+                worlds.push(start);
+                let mut probes = vec![(c.centre_m, CONTACT_MATCH_RADIUS_M)];
+                probes.extend(c.pushes.first().map(|p| (p.start_m, PUSH_MATCH_RADIUS_M)));
+                let label = worlds
+                    .iter()
+                    .flat_map(|w| {
+                        probes
+                            .iter()
+                            .map(move |(p, r)| self.label_near_truth(w, *p, *r))
+                    })
+                    .find(|l| l.object != NEGATIVE_OBJECT)
+                    .unwrap_or(Label {
+                        object: NEGATIVE_OBJECT,
+                        weight: WeightClass::None,
+                    });
+                (c.id, self.class_name(label))
             })
             .collect();
         let truth_of = |id: u32| contacts.iter().find(|(c, _)| *c == id).map(|(_, n)| n);
@@ -166,6 +193,12 @@ impl SimTruth {
             single_hand_correct,
             verification_correct,
         });
+    }
+}
+
+impl TruthSource<SimRobot> for SimTruth {
+    fn label_near(&self, robot: &SimRobot, point_m: [f64; 3], radius_m: f64) -> Label {
+        SimTruth::label_near(self, robot, point_m, radius_m)
     }
 }
 

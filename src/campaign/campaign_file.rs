@@ -170,7 +170,7 @@ mod tests {
     #[test]
     fn shards_merge_into_the_whole_campaign() {
         let whole = shard(1, 1, 7);
-        let parts = vec![
+        let parts = [
             ("b".to_string(), shard(2, 2, 7)),
             ("a".to_string(), shard(1, 2, 7)),
         ];

@@ -3,13 +3,16 @@
 //! other machines merge into one campaign.
 
 mod campaign_file;
+mod command;
 mod plan;
-mod plots;
+pub(crate) mod plots;
 pub(crate) mod summary;
 
 pub use campaign_file::{merge, CampaignFile, CampaignRun};
+pub use command::{run, CampaignArgs};
 pub use plan::{plan_missions, MissionPlan, Shard};
-pub use plots::{bar_chart, figures, write_figures, Group};
+pub use plots::write_figures;
+pub use summary::CampaignSummary;
+
 #[cfg(test)]
 pub(crate) use summary::fixtures;
-pub use summary::{Accuracy, CampaignSummary, Corrections, Spread, FULL_COVERAGE};

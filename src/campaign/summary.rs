@@ -477,7 +477,7 @@ mod tests {
         assert_eq!(s.failures.get("aborted: time limit"), Some(&1));
         assert_eq!(s.failures.get("error (no report)"), Some(&1));
         assert_eq!(s.wrong_objects_lifted, 0);
-        let figures = crate::campaign::figures(&s);
+        let figures = crate::campaign::plots::figures(&s);
         assert_eq!(figures.len(), 7);
         for (name, svg) in &figures {
             let doc = roxmltree::Document::parse(svg).unwrap_or_else(|e| panic!("{name}: {e}"));

@@ -1,0 +1,228 @@
+//! The `handsight campaign` command line: run a (sharded) campaign, or
+//! merge shards.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use anyhow::{bail, Context};
+use clap::{Args, Subcommand};
+use handsight_perception::FusionRule;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+
+use super::{merge, plan_missions, write_figures, CampaignFile, CampaignRun, MissionPlan, Shard};
+use crate::mission_file::{random_scene, LoadedMission, TargetPresence};
+use crate::run_command::{run_sim, RunHooks};
+
+/// Arguments of `handsight campaign`.
+#[derive(Args)]
+#[command(args_conflicts_with_subcommands = true)]
+pub struct CampaignArgs {
+    #[command(subcommand)]
+    command: Option<CampaignCommand>,
+    #[command(flatten)]
+    run: RunCampaignArgs,
+}
+
+#[derive(Subcommand)]
+enum CampaignCommand {
+    /// Merge campaign shards (directories holding campaign.json) into one.
+    Merge(MergeArgs),
+}
+
+#[derive(Args)]
+struct MergeArgs {
+    /// The shards' directories (or campaign.json files).
+    #[arg(required = true)]
+    dirs: Vec<PathBuf>,
+    /// Where to write the merged campaign.json and figures.
+    #[arg(long, short)]
+    out: PathBuf,
+}
+
+#[derive(Args)]
+struct RunCampaignArgs {
+    /// The mission file; its scene is replaced by random scenes drawn as its
+    /// `[campaign]` table says.
+    mission: Option<PathBuf>,
+    /// Missions in the whole campaign.
+    #[arg(long, default_value_t = 200)]
+    runs: usize,
+    /// The campaign seed: every mission's seed and scene follow from it.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// Missions run at once (default: all cores).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Run only shard k of n (missions whose index is k-1 modulo n).
+    #[arg(long)]
+    shard: Option<Shard>,
+    /// Override the mission file's evidence policy.
+    #[arg(long, value_parser = parse_policy)]
+    evidence_policy: Option<FusionRule>,
+    /// Output directory (default: the mission file's `output_dir`).
+    #[arg(long, short)]
+    out: Option<PathBuf>,
+}
+
+fn parse_policy(s: &str) -> Result<FusionRule, String> {
+    match s {
+        "max_confidence" => Ok(FusionRule::MaxConfidence),
+        "fused" => Ok(FusionRule::Fused),
+        _ => Err(format!("`{s}`: allowed max_confidence, fused")),
+    }
+}
+
+/// Runs `handsight campaign ...`; exit code 2 on an error.
+pub fn run(args: CampaignArgs) -> ExitCode {
+    let result = match args.command {
+        Some(CampaignCommand::Merge(m)) => merge_command(&m),
+        None => run_campaign(&args.run),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn merge_command(args: &MergeArgs) -> anyhow::Result<()> {
+    let mut parts = Vec::new();
+    for d in &args.dirs {
+        parts.push((d.display().to_string(), CampaignFile::load(d)?));
+    }
+    let merged = merge(parts)?;
+    let path = merged.save(&args.out)?;
+    write_figures(&merged.summary, &args.out)?;
+    let missing = merged.runs - merged.missions.len();
+    println!(
+        "merged {} shards: {} of {} missions{}; wrote {}",
+        merged.shards.len(),
+        merged.missions.len(),
+        merged.runs,
+        if missing > 0 {
+            format!(" ({missing} missing)")
+        } else {
+            String::new()
+        },
+        path.display()
+    );
+    Ok(())
+}
+
+/// Runs one planned mission; an error becomes the run's `error`.
+pub fn run_planned(loaded: &LoadedMission, plan: MissionPlan) -> CampaignRun {
+    let attempt = || -> anyhow::Result<_> {
+        let mut mission = loaded.clone();
+        mission.spec.seed = plan.seed;
+        mission.sim.seed = plan.seed;
+        let scene = random_scene(
+            &mission.catalogue,
+            mission.sim.world.workspace_bounds_m(),
+            mission.spec.target,
+            plan.objects,
+            plan.presence,
+            plan.seed,
+        )?;
+        Ok(run_sim(&mission, &scene, RunHooks::default())?.report)
+    };
+    let (report, error) = match attempt() {
+        Ok(r) => (Some(r), None),
+        Err(e) => (None, Some(format!("{e:#}"))),
+    };
+    CampaignRun {
+        index: plan.index,
+        seed: plan.seed,
+        objects: plan.objects,
+        target_present: plan.presence == TargetPresence::Present,
+        report,
+        error,
+    }
+}
+
+fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
+    let Some(mission_path) = &args.mission else {
+        bail!("campaign: give a mission file (or `campaign merge DIR... --out DIR`)");
+    };
+    if !(1..=100_000).contains(&args.runs) {
+        bail!("--runs {}: allowed 1..=100000", args.runs);
+    }
+    let mut loaded = LoadedMission::load(mission_path)?;
+    if let Some(p) = args.evidence_policy {
+        loaded.spec.evidence_policy = p;
+        loaded.spec.perception.fusion.rule = p;
+    }
+    let shard = args.shard.unwrap_or_default();
+    let plans = plan_missions(args.seed, args.runs, &loaded.campaign, shard);
+    let jobs = match args.jobs {
+        Some(0) => bail!("--jobs 0: allowed >= 1"),
+        Some(j) => j,
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| loaded.output_dir.clone());
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let bar = ProgressBar::new(plans.len() as u64);
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:40}] {pos}/{len} missions, eta {eta} {msg}",
+        )
+        .context("progress bar template")?
+        .progress_chars("=> "),
+    );
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs)
+        .build()
+        .context("building the worker pool")?;
+    let missions: Vec<CampaignRun> = pool.install(|| {
+        plans
+            .par_iter()
+            .map(|plan| {
+                let run = run_planned(&loaded, *plan);
+                bar.inc(1);
+                run
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let command = std::env::args().collect::<Vec<_>>().join(" ");
+    let mut file = CampaignFile {
+        mission: loaded.spec.name.clone(),
+        seed: args.seed,
+        runs: args.runs,
+        shards: vec![[shard.index, shard.count]],
+        command,
+        missions,
+        summary: Default::default(),
+    };
+    file.summarise();
+    let path = file.save(&out)?;
+    let figures = write_figures(&file.summary, &out)?;
+    let s = &file.summary;
+    let pct = |v: Option<f64>| v.map_or("n/a".to_string(), |v| format!("{:.1} %", v * 100.0));
+    println!(
+        "{} missions ({} errors): success {} (present {}, absent {}), wrong objects {}, \
+         wrote {} and {} figures",
+        s.runs + s.errors,
+        s.errors,
+        pct(s.success_rate),
+        pct(s.success_rate_present),
+        pct(s.success_rate_absent),
+        s.wrong_objects_lifted,
+        path.display(),
+        figures.len()
+    );
+    for m in file.missions.iter().filter(|m| m.error.is_some()) {
+        eprintln!(
+            "mission {} (seed {}): {}",
+            m.index,
+            m.seed,
+            m.error.as_deref().unwrap_or("")
+        );
+    }
+    Ok(())
+}

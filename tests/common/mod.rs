@@ -1,0 +1,57 @@
+//! Shared by the scripted task tests: run a mission file through the
+//! binary into a fresh directory and read its report.
+
+#![allow(dead_code)]
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use handsight_behaviors::mission::MissionReport;
+
+/// Runs `handsight ARGS` from the project root.
+pub fn handsight(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_handsight"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("run handsight")
+}
+
+/// A fresh directory for one test's outputs.
+pub fn out_dir(test: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("handsight-{test}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// What one run left behind.
+pub struct Run {
+    /// The exit code.
+    pub code: Option<i32>,
+    /// stderr, for messages.
+    pub stderr: String,
+    /// The run directory.
+    pub dir: PathBuf,
+    /// `report.json`.
+    pub report: MissionReport,
+}
+
+/// Runs `tests/missions/<mission>.toml` into a fresh directory named
+/// `<test>` and reads its report.
+pub fn run_mission(mission: &str, test: &str) -> Run {
+    let dir = out_dir(test);
+    let path = format!("tests/missions/{mission}.toml");
+    let out = handsight(&["run", &path, "--out", dir.to_str().unwrap()]);
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    let text = std::fs::read_to_string(dir.join("report.json"))
+        .unwrap_or_else(|e| panic!("{path}: no report.json ({e}); stderr:\n{stderr}"));
+    let report: MissionReport = serde_json::from_str(&text).expect("report.json parses");
+    assert!(dir.join("summary.svg").is_file(), "{path}: no summary.svg");
+    Run {
+        code: out.status.code(),
+        stderr,
+        dir,
+        report,
+    }
+}

@@ -1,0 +1,35 @@
+//! Scripted task test 4 (issue 8): a low-confidence first push leads to
+//! re-pushes, never more than three per contact.
+
+mod common;
+
+#[test]
+fn low_confidence_leads_to_repushes_never_more_than_three() {
+    let run = common::run_mission("low_confidence", "task-repush");
+    let r = &run.report;
+    assert!(!r.contacts.is_empty(), "{}: {}", r.reason, run.stderr);
+    for c in &r.contacts {
+        assert!(
+            (1..=4).contains(&c.pushes.len()),
+            "contact {}: {} pushes (1 and at most 3 re-pushes)",
+            c.id,
+            c.pushes.len()
+        );
+        // Every push is below tau_cls = 0.9: never confident, never the target.
+        assert!(c.pushes.iter().all(|p| p.decision.object_confidence < 0.9));
+        assert!(!c.taken_as_target, "contact {}", c.id);
+    }
+    // The first contact (the can, met in open space) re-pushes to the limit,
+    // each re-push from a new place around the object.
+    let first = &r.contacts[0];
+    assert_eq!(first.pushes.len(), 4, "{:?}", first.pushes);
+    let start = first.pushes[0].start_m;
+    assert!(first.pushes[1..].iter().all(|p| {
+        let d: f64 = (0..3).map(|k| (p.start_m[k] - start[k]).powi(2)).sum();
+        d.sqrt() > 0.02
+    }));
+    assert_ne!(
+        r.outcome,
+        handsight_behaviors::mission::MissionOutcome::Retrieved
+    );
+}
