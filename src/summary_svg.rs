@@ -20,6 +20,9 @@ const PX_PER_M: f64 = 1000.0;
 const MARGIN_PX: f64 = 40.0;
 /// Width of the text panel, px.
 const PANEL_PX: f64 = 360.0;
+/// How far beyond the map the page may reach to show paths and objects
+/// that left it, m.
+const PAGE_SLACK_M: f64 = 0.2;
 /// Drawn length of a push arrow, m.
 const PUSH_ARROW_M: f64 = 0.05;
 
@@ -74,8 +77,29 @@ fn label_text(l: &LabelConfidence) -> String {
 /// Renders the figure.
 pub fn summary_svg(report: &MissionReport, map: &MapSnapshot, truth: &[TrueObject]) -> String {
     let s = map.voxel_size_m;
-    let [x0, y0, _] = map.origin_m;
-    let (x1, y1) = (x0 + map.dims[0] as f64 * s, y0 + map.dims[1] as f64 * s);
+    let [mx0, my0, _] = map.origin_m;
+    let (mx1, my1) = (mx0 + map.dims[0] as f64 * s, my0 + map.dims[1] as f64 * s);
+    // The page shows the map and whatever left it (paths, pushed objects),
+    // up to PAGE_SLACK_M beyond it.
+    let (mut x0, mut x1, mut y0, mut y1) = (mx0, mx1, my0, my1);
+    let mut include = |x: f64, y: f64| {
+        if x.is_finite() && y.is_finite() {
+            x0 = x0.min(x.max(mx0 - PAGE_SLACK_M));
+            x1 = x1.max(x.min(mx1 + PAGE_SLACK_M));
+            y0 = y0.min(y.max(my0 - PAGE_SLACK_M));
+            y1 = y1.max(y.min(my1 + PAGE_SLACK_M));
+        }
+    };
+    for o in truth {
+        let [a, b, c, d] = o.footprint_m;
+        include(a, c);
+        include(b, d);
+    }
+    for (_, path) in &report.paths_m {
+        for p in path {
+            include(p[0], p[1]);
+        }
+    }
     let map_w = (y1 - y0) * PX_PER_M;
     let map_h = (x1 - x0) * PX_PER_M;
     let width = map_w + 2.0 * MARGIN_PX + PANEL_PX;
@@ -104,10 +128,12 @@ pub fn summary_svg(report: &MissionReport, map: &MapSnapshot, truth: &[TrueObjec
     );
 
     // Workspace and voxel columns.
-    let (l, t) = page(x1, y1);
+    let (l, t) = page(mx1, my1);
     let _ = writeln!(
         svg,
-        r##"<rect x="{l:.1}" y="{t:.1}" width="{map_w:.1}" height="{map_h:.1}" fill="#d9d9d9" stroke="black"/>"##
+        r##"<rect x="{l:.1}" y="{t:.1}" width="{:.1}" height="{:.1}" fill="#d9d9d9" stroke="black"/>"##,
+        (my1 - my0) * PX_PER_M,
+        (mx1 - mx0) * PX_PER_M
     );
     let mut columns = vec![VoxelState::Unknown; map.dims[0] * map.dims[1]];
     for v in &map.voxels {
@@ -127,7 +153,7 @@ pub fn summary_svg(report: &MissionReport, map: &MapSnapshot, truth: &[TrueObjec
                 VoxelState::Free => "#eef4fb",
                 VoxelState::Contact => "#5a5a5a",
             };
-            let (u, v) = page(x0 + (ix + 1) as f64 * s, y0 + (iy + 1) as f64 * s);
+            let (u, v) = page(mx0 + (ix + 1) as f64 * s, my0 + (iy + 1) as f64 * s);
             let _ = writeln!(
                 svg,
                 r#"<rect x="{u:.1}" y="{v:.1}" width="{cell:.1}" height="{cell:.1}" fill="{fill}"/>"#
