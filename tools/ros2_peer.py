@@ -9,7 +9,9 @@ topics `rt/<name>`, type names `pkg::msg::dds_::Type_`, little-endian CDR.
 It checks that
   1. a hand's wrist wrench (`geometry_msgs/WrenchStamped`) decodes: frame
      `<hand>_hand`, every number finite, a plausible stamp;
-  2. its pose (`geometry_msgs/PoseStamped`) decodes: frame `world`, a unit
+  2. its raw skin (`handsight_msgs/SkinFrame`: strings and sequences)
+     decodes: 44 cells, 132 forces, proximities in [0, 1];
+     its pose (`geometry_msgs/PoseStamped`) decodes: frame `world`, a unit
      quaternion;
   3. a `geometry_msgs/TwistStamped` published on `rt/<hand>/cmd_twist`
      (reliable) moves the hand: its pose advances along the commanded
@@ -29,7 +31,7 @@ from dataclasses import dataclass
 from cyclonedds.core import Policy, Qos
 from cyclonedds.domain import DomainParticipant
 from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import float64, int32, uint32
+from cyclonedds.idl.types import float64, int32, sequence, uint32
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
@@ -108,6 +110,16 @@ class TwistStamped(IdlStruct, typename="geometry_msgs::msg::dds_::TwistStamped_"
     twist: Twist
 
 
+@dataclass
+class SkinFrame(IdlStruct, typename="handsight_msgs::msg::dds_::SkinFrame_"):
+    header: Header
+    hand: str
+    proximity_raw: sequence[float64]
+    distance_m: sequence[float64]
+    forces_n: sequence[float64]
+    valid: sequence[bool]
+
+
 SENSOR_QOS = Qos(
     Policy.Reliability.BestEffort,
     Policy.Durability.Volatile,
@@ -159,6 +171,23 @@ def check_wrench(msg, hand):
     return values
 
 
+def check_skin(msg, hand, cells):
+    frame = f"{hand}_hand"
+    if msg.header.frame_id != frame or msg.hand != hand:
+        raise Failed(f"skin frame_id {msg.header.frame_id!r} hand {msg.hand!r}, expected {frame!r} {hand!r}")
+    sizes = (len(msg.proximity_raw), len(msg.distance_m), len(msg.forces_n), len(msg.valid))
+    if sizes != (cells, cells, 3 * cells, cells):
+        raise Failed(f"skin sizes {sizes}, expected {(cells, cells, 3 * cells, cells)}")
+    if not all(0.0 <= p <= 1.0 for p in msg.proximity_raw):
+        raise Failed(f"skin proximity outside [0, 1]: {msg.proximity_raw}")
+    # NaN distance means nothing in range; anything else is a distance, m.
+    if not all(math.isnan(d) or 0.0 <= d <= 1.0 for d in msg.distance_m):
+        raise Failed(f"skin distances out of range: {msg.distance_m}")
+    if not all(math.isfinite(f) for f in msg.forces_n):
+        raise Failed("skin forces not finite")
+    return sum(msg.valid)
+
+
 def check_pose(msg):
     if msg.header.frame_id != "world":
         raise Failed(f"pose frame_id {msg.header.frame_id!r}, expected 'world'")
@@ -178,6 +207,7 @@ def main():
     parser.add_argument("--timeout-s", type=float, default=30.0)
     parser.add_argument("--speed-m-per-s", type=float, default=0.05)
     parser.add_argument("--min-move-m", type=float, default=0.01)
+    parser.add_argument("--cells", type=int, default=44, help="skin cells per hand")
     args = parser.parse_args()
 
     domain_id = int(os.environ.get("ROS_DOMAIN_ID", "0") or "0")
@@ -190,6 +220,9 @@ def main():
     pose_reader = DataReader(
         dp, Topic(dp, f"rt/{hand}/ee_pose", PoseStamped), qos=SENSOR_QOS
     )
+    skin_reader = DataReader(
+        dp, Topic(dp, f"rt/{hand}/skin/raw", SkinFrame), qos=SENSOR_QOS
+    )
     twist_writer = DataWriter(
         dp, Topic(dp, f"rt/{hand}/cmd_twist", TwistStamped), qos=COMMAND_QOS
     )
@@ -198,6 +231,10 @@ def main():
         wrench = check_wrench(wait_for(wrench_reader, f"rt/{hand}/wrench", deadline), hand)
         print(f"ros2_peer: rt/{hand}/wrench decoded (domain {domain_id}): "
               f"force {wrench[0]:.3f} {wrench[1]:.3f} {wrench[2]:.3f} N")
+        valid = check_skin(
+            wait_for(skin_reader, f"rt/{hand}/skin/raw", deadline), hand, args.cells
+        )
+        print(f"ros2_peer: rt/{hand}/skin/raw decoded: {args.cells} cells, {valid} valid")
         start = check_pose(wait_for(pose_reader, f"rt/{hand}/ee_pose", deadline))
         print(f"ros2_peer: rt/{hand}/ee_pose decoded: "
               f"{start[0]:.4f} {start[1]:.4f} {start[2]:.4f} m")
