@@ -8,8 +8,6 @@ mod dataset;
 mod dataset_command;
 mod eval_command;
 mod forces;
-// MissionRecording is written by `handsight run` once the runtime is wired.
-#[allow(dead_code, unused_imports)]
 mod recording;
 mod replay_command;
 mod sim_command;

@@ -104,6 +104,14 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
             }
         })?;
     let mut classifier = classifier_for(&metadata, args.model.as_deref(), &file)?;
+    println!(
+        "{file}: mission {}, re-running its beliefs with {}",
+        metadata.mission,
+        match &args.model {
+            Some(dir) => format!("learned:{}", dir.display()),
+            None => metadata.classifier.clone().unwrap_or_default(),
+        }
+    );
     let tau_s = args
         .skin_baseline_tau_s
         .or_else(|| metadata.runtime_number("skin_baseline_tau_s"));
@@ -135,13 +143,8 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
         None => obs,
     };
     let mut reader = RecordingReader::open(&args.file)?;
-    rerun_beliefs(
-        &mut reader,
-        &metadata.perception,
-        &mut classifier,
-        &mut correct,
-    )
-    .with_context(|| format!("re-running the perception of {file}"))
+    rerun_beliefs(&mut reader, &metadata, &mut classifier, &mut correct)
+        .with_context(|| format!("re-running the perception of {file}"))
 }
 
 fn rerun_exit(args: &ReplayArgs, report: &RerunReport) -> ExitCode {

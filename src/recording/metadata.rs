@@ -61,8 +61,6 @@ pub struct RecordingMetadata {
     pub class_names: Vec<String>,
     /// The perception configuration the mission ran with.
     pub perception: PerceptionConfig,
-    /// The mission file's text.
-    pub mission_toml: String,
     /// The runtime configuration as recorded (a TOML table, read field by
     /// field so that fields added later do not break reading).
     pub runtime: toml::Table,
@@ -112,7 +110,6 @@ impl RecordingMetadata {
             mission: entry("mission")?.clone(),
             class_names,
             perception,
-            mission_toml: entry("mission_toml")?.clone(),
             runtime,
             classifier,
         })

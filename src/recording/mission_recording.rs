@@ -149,11 +149,6 @@ impl MissionRecording {
         })
     }
 
-    /// Messages written so far.
-    pub fn messages_written(&self) -> u64 {
-        self.messages
-    }
-
     /// Writes one cycle, everything logged at its observation's time.
     pub fn write_cycle(&mut self, cycle: &CycleRecord) -> anyhow::Result<()> {
         self.write_cycle_inner(cycle)

@@ -8,16 +8,14 @@
 //! can redo them from the recorded frames.
 
 pub mod belief_messages;
-mod map_markers;
-mod metadata;
-mod mission_recording;
+pub mod map_markers;
+pub mod metadata;
+pub mod mission_recording;
 pub mod rerun_perception;
-mod skin_messages;
+pub mod skin_messages;
 
-pub use map_markers::map_markers;
-pub use metadata::{RecordingMetadata, MISSION_RESULT_METADATA};
-pub use mission_recording::{outcome_result, MissionRecording, RecordingOptions};
-pub use skin_messages::{hand_cloud, virtual_wrench_messages};
+pub use metadata::RecordingMetadata;
+pub use mission_recording::MissionRecording;
 
 #[cfg(test)]
 mod tests;

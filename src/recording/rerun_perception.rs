@@ -27,8 +27,8 @@ use handsight_bridge::mcap::msgs::handsight_msgs::ClassifierBelief;
 use handsight_bridge::mcap::topics::BELIEFS;
 use handsight_bridge::mcap::{ns_to_time_s, ObservationAssembler, ReadStop, RecordingReader};
 use handsight_perception::{
-    classify_push, frame_features, Availability, ClassifierKind, LearnedClassifier,
-    PerceptionConfig, VoteOutcome,
+    classify_push, frame_features, Availability, ClassifierKind, LearnedClassifier, VoteOutcome,
+    WeightClass,
 };
 use handsight_robot::{Hand, Observation, PerHand};
 
@@ -136,7 +136,7 @@ pub fn classifier_for(
 /// identity for a recording without one).
 pub fn rerun_beliefs<R: Read>(
     reader: &mut RecordingReader<R>,
-    perception: &PerceptionConfig,
+    metadata: &RecordingMetadata,
     classifier: &mut LearnedClassifier,
     correct: &mut dyn FnMut(Observation) -> Observation,
 ) -> anyhow::Result<RerunReport> {
@@ -163,7 +163,7 @@ pub fn rerun_beliefs<R: Read>(
             Some((object, log_time_ns)) => {
                 let recorded = recorded_belief(&object, &belief, log_time_ns)
                     .with_context(|| format!("{BELIEFS} at {at:.3} s"))?;
-                checks.push(check_belief(recorded, &frames, perception, classifier)?);
+                checks.push(check_belief(recorded, &frames, metadata, classifier)?);
             }
         }
     }
@@ -178,9 +178,12 @@ pub fn rerun_beliefs<R: Read>(
 fn check_belief(
     belief: RecordedBelief,
     frames: &VecDeque<Observation>,
-    perception: &PerceptionConfig,
+    metadata: &RecordingMetadata,
     classifier: &mut LearnedClassifier,
 ) -> anyhow::Result<BeliefCheck> {
+    let perception = &metadata.perception;
+    let object_name = |i: usize| metadata.class_names.get(i).map_or("?", |n| n.as_str());
+    let weight_name = |i: usize| WeightClass::from_index(i).map_or("?", |w| w.name());
     let mut differences = Vec::new();
     let start_s = ns_to_time_s(belief.start_ns);
     let end_s = ns_to_time_s(belief.end_ns);
@@ -245,9 +248,15 @@ fn check_belief(
             ];
             for (head, class, confidence, recomputed) in heads {
                 if recomputed.class != class {
+                    let name = |i| match head {
+                        "object" => object_name(i),
+                        _ => weight_name(i),
+                    };
                     differences.push(format!(
-                        "{head} class {class} recorded, {} recomputed",
-                        recomputed.class
+                        "{head} class {class} ({}) recorded, {} ({}) recomputed",
+                        name(class),
+                        recomputed.class,
+                        name(recomputed.class)
                     ));
                 }
                 let delta = (recomputed.confidence as f32 - confidence).abs();

@@ -338,7 +338,8 @@ fn a_recorded_mission_reads_back_whole() {
     assert_eq!(metadata.perception, config);
     assert_eq!(metadata.class_names, spec().class_names);
     assert_eq!(metadata.classifier.as_deref(), Some("learned:somewhere"));
-    assert_eq!(metadata.mission_toml, "name = \"recording_test\"\n");
+    let config = &all.metadata()[0].1;
+    assert_eq!(config["mission_toml"], "name = \"recording_test\"\n");
     assert_eq!(
         metadata.runtime_number("rate_hz"),
         Some(RuntimeConfig::default().rate_hz)
@@ -367,8 +368,7 @@ fn the_rerun_reproduces_recorded_beliefs_and_reports_a_tampered_one() {
         let metadata = RecordingMetadata::from_records(probe.metadata(), "test").unwrap();
         let mut loaded = classifier_for(&metadata, None, "test").unwrap();
         let mut reader = RecordingReader::open(path).unwrap();
-        let report =
-            rerun_beliefs(&mut reader, &metadata.perception, &mut loaded, &mut |o| o).unwrap();
+        let report = rerun_beliefs(&mut reader, &metadata, &mut loaded, &mut |o| o).unwrap();
         assert_eq!(report.checks.len(), 1);
         assert_eq!(report.frames, 200);
         let check = &report.checks[0];
@@ -397,7 +397,6 @@ fn a_calibrated_recording_cannot_be_rerun() {
         mission: "m".into(),
         class_names: config.class_names.clone(),
         perception: config.perception.clone(),
-        mission_toml: String::new(),
         runtime: toml::Table::new(),
         classifier: Some("calibrated".into()),
     };
@@ -444,7 +443,7 @@ fn the_rerun_applies_the_skin_baseline_the_mission_classified_with() {
         let metadata = RecordingMetadata::from_records(probe.metadata(), "test").unwrap();
         let mut loaded = classifier_for(&metadata, None, "test").unwrap();
         let mut reader = RecordingReader::open(&path).unwrap();
-        rerun_beliefs(&mut reader, &metadata.perception, &mut loaded, correct).unwrap()
+        rerun_beliefs(&mut reader, &metadata, &mut loaded, correct).unwrap()
     };
     let same = rerun(&mut baseline(2.0));
     assert_eq!(same.differing(), 0, "{}", same.checks[0]);
