@@ -221,6 +221,14 @@ fn nan_wrong_frames_and_wrong_skin_sizes_are_refused_and_counted() {
     assert!(r.wrong_size > 5, "{r:?}");
     assert!(r.wrong_frame > 5, "{r:?}");
     assert!(r.accepted > 5, "poses and twists still pass: {r:?}");
-    assert!(matches!(robot.observe(), Err(RobotError::Stale { .. })));
+    // The wrench stream is stale because its messages are refused: the
+    // error says so.
+    let e = robot.observe().unwrap_err();
+    assert!(matches!(e, RobotError::Stale { .. }), "{e}");
+    let e = e.to_string();
+    assert!(
+        e.contains("/left/wrench") && e.contains("refused") && e.contains("NaN"),
+        "{e}"
+    );
     served.stop();
 }

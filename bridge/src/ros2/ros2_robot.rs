@@ -32,6 +32,14 @@ const POSE: usize = 1;
 const TWIST: usize = 2;
 const SKIN: usize = 3;
 
+/// A checked value and whether it passed, apart.
+fn split<T>(parsed: Result<T, Rejection>) -> (Option<T>, Result<(), Rejection>) {
+    match parsed {
+        Ok(v) => (Some(v), Ok(())),
+        Err(r) => (None, Err(r)),
+    }
+}
+
 struct HandLink {
     topics: HandTopicsConfig,
     wrench: Subscription<WrenchStamped>,
@@ -228,11 +236,11 @@ impl Ros2Robot {
                 latest,
                 ..
             } = link;
-            let mut note = |w: &mut StreamWatch,
-                            stamp_ns: u64,
-                            result: Result<(), Rejection>,
-                            rejections: &mut RejectionCounts| {
-                match result.and_then(|()| w.check_order(stamp_ns)) {
+            let world = &self.config.world_frame;
+            let mut take =
+                |w: &mut StreamWatch, stamp_ns: u64, result: Result<(), Rejection>| match result
+                    .and_then(|()| w.check_order(stamp_ns))
+                {
                     Ok(()) => {
                         w.mark(stamp_ns, now);
                         rejections.accepted += 1;
@@ -243,63 +251,49 @@ impl Ros2Robot {
                     }
                     Err(r) => {
                         rejections.record(&r);
+                        w.refused(&r);
                         false
                     }
-                }
-            };
-            let world = &self.config.world_frame;
+                };
             let mut bad = drain(wrench, DRAIN_LIMIT, |m, _| {
                 let stamp = m.header.stamp.as_nanos();
-                match wrench_from_msg(&m, &topics.wrench_topic, &topics.hand_frame) {
-                    Ok(v) => {
-                        if note(&mut watch[WRENCH], stamp, Ok(()), rejections) {
-                            latest.wrist_wrench = v;
-                        }
-                    }
-                    Err(r) => rejections.record(&r),
+                let parsed = wrench_from_msg(&m, &topics.wrench_topic, &topics.hand_frame);
+                let (value, result) = split(parsed);
+                if take(&mut watch[WRENCH], stamp, result) {
+                    latest.wrist_wrench = value.unwrap_or(latest.wrist_wrench);
                 }
             });
             bad += drain(pose, DRAIN_LIMIT, |m, _| {
                 let stamp = m.header.stamp.as_nanos();
-                match pose_from_msg(&m, &topics.pose_topic, world) {
-                    Ok(v) => {
-                        if note(&mut watch[POSE], stamp, Ok(()), rejections) {
-                            latest.pose = v;
-                        }
-                    }
-                    Err(r) => rejections.record(&r),
+                let (value, result) = split(pose_from_msg(&m, &topics.pose_topic, world));
+                if take(&mut watch[POSE], stamp, result) {
+                    latest.pose = value.unwrap_or(latest.pose);
                 }
             });
             bad += drain(twist, DRAIN_LIMIT, |m, _| {
                 let stamp = m.header.stamp.as_nanos();
-                match twist_from_msg(&m, &topics.twist_topic, world) {
-                    Ok(v) => {
-                        if note(&mut watch[TWIST], stamp, Ok(()), rejections) {
-                            latest.twist = v;
-                        }
-                    }
-                    Err(r) => rejections.record(&r),
+                let (value, result) = split(twist_from_msg(&m, &topics.twist_topic, world));
+                if take(&mut watch[TWIST], stamp, result) {
+                    latest.twist = value.unwrap_or(latest.twist);
                 }
             });
             bad += drain(skin, DRAIN_LIMIT, |m, _| {
                 let stamp = m.header.stamp.as_nanos();
+                // Order first: a refused message must leave the frame alone,
+                // and skin_from_msg writes it when it accepts.
                 if let Err(r) = watch[SKIN].check_order(stamp) {
-                    rejections.record(&r);
+                    take(&mut watch[SKIN], stamp, Err(r));
                     return;
                 }
-                match skin_from_msg(
+                let result = skin_from_msg(
                     &m,
                     &topics.skin_topic,
                     hand.name(),
                     &topics.hand_frame,
                     layout,
                     &mut latest.skin,
-                ) {
-                    Ok(()) => {
-                        note(&mut watch[SKIN], stamp, Ok(()), rejections);
-                    }
-                    Err(r) => rejections.record(&r),
-                }
+                );
+                take(&mut watch[SKIN], stamp, result);
             });
             for _ in 0..bad {
                 rejections.record(&Rejection {

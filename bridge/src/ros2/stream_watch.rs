@@ -15,6 +15,7 @@ pub struct StreamWatch {
     max_age: Duration,
     last_arrival: Option<Instant>,
     last_stamp_ns: Option<u64>,
+    refused_since_taken: Option<String>,
 }
 
 impl StreamWatch {
@@ -25,6 +26,7 @@ impl StreamWatch {
             max_age: Duration::from_secs_f64(max_age_ms / 1000.0),
             last_arrival: None,
             last_stamp_ns: None,
+            refused_since_taken: None,
         }
     }
 
@@ -53,6 +55,13 @@ impl StreamWatch {
     pub fn mark(&mut self, stamp_ns: u64, now: Instant) {
         self.last_arrival = Some(now);
         self.last_stamp_ns = Some(stamp_ns);
+        self.refused_since_taken = None;
+    }
+
+    /// Notes a refused sample, so that a stream gone stale because its
+    /// messages are refused says why.
+    pub fn refused(&mut self, rejection: &Rejection) {
+        self.refused_since_taken = Some(rejection.to_string());
     }
 
     /// True once a usable sample has arrived.
@@ -72,7 +81,10 @@ impl StreamWatch {
         match age {
             Some(a) if a <= self.max_age => Ok(()),
             _ => Err(RobotError::Stale {
-                what: self.topic.clone(),
+                what: match &self.refused_since_taken {
+                    Some(r) => format!("{} (its messages are refused: {r})", self.topic),
+                    None => self.topic.clone(),
+                },
                 age_ms: age.map_or(f64::INFINITY, |a| a.as_secs_f64() * 1000.0),
                 max_age_ms: self.max_age.as_secs_f64() * 1000.0,
             }),
@@ -95,9 +107,20 @@ mod tests {
         let e = w.check_fresh(t0 + Duration::from_millis(101)).unwrap_err();
         assert!(e.to_string().contains("/left/wrench"), "{e}");
         assert!(w.check_order(1_000).is_ok());
-        assert_eq!(
-            w.check_order(999).unwrap_err().reason,
-            RejectReason::OutOfOrder
+        let late = w.check_order(999).unwrap_err();
+        assert_eq!(late.reason, RejectReason::OutOfOrder);
+        w.refused(&late);
+        let e = w.check_fresh(t0 + Duration::from_millis(200)).unwrap_err();
+        assert!(
+            e.to_string().contains("refused") && e.to_string().contains("out_of_order"),
+            "{e}"
         );
+        w.mark(2_000, t0 + Duration::from_millis(200));
+        assert!(w
+            .check_fresh(t0 + Duration::from_millis(400))
+            .unwrap_err()
+            .to_string()
+            .find("refused")
+            .is_none());
     }
 }
