@@ -67,6 +67,9 @@ pub struct RecordingMetadata {
     /// The classifier the report names (`learned:<dir>`, `calibrated`),
     /// when the recording has its result record (a crashed run has not).
     pub classifier: Option<String>,
+    /// `[classifier] kind` of the recorded mission file (`learned`,
+    /// `calibrated`), when it says; known even for a crashed run.
+    pub mission_classifier_kind: Option<String>,
 }
 
 impl RecordingMetadata {
@@ -102,6 +105,9 @@ impl RecordingMetadata {
             .with_context(|| format!("{file}: {MISSION_CONFIG_METADATA}.perception_toml"))?;
         let runtime: toml::Table = toml::from_str(entry("runtime_toml")?)
             .with_context(|| format!("{file}: {MISSION_CONFIG_METADATA}.runtime_toml"))?;
+        let mission_classifier_kind = toml::from_str::<toml::Table>(entry("mission_toml")?)
+            .ok()
+            .and_then(|t| t.get("classifier")?.get("kind")?.as_str().map(String::from));
         let classifier = records
             .iter()
             .find(|(n, _)| n == MISSION_RESULT_METADATA)
@@ -112,6 +118,7 @@ impl RecordingMetadata {
             perception,
             runtime,
             classifier,
+            mission_classifier_kind,
         })
     }
 }

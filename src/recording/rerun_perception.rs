@@ -106,6 +106,7 @@ pub fn classifier_for(
 ) -> anyhow::Result<LearnedClassifier> {
     let named = metadata.classifier.as_deref();
     if named == Some("calibrated")
+        || metadata.mission_classifier_kind.as_deref() == Some("calibrated")
         || (metadata.perception.classifier == ClassifierKind::Calibrated && model_dir.is_none())
     {
         bail!(

@@ -399,6 +399,7 @@ fn a_calibrated_recording_cannot_be_rerun() {
         perception: config.perception.clone(),
         runtime: toml::Table::new(),
         classifier: Some("calibrated".into()),
+        mission_classifier_kind: None,
     };
     let error = classifier_for(&metadata, None, "run.mcap")
         .unwrap_err()
@@ -416,6 +417,16 @@ fn a_calibrated_recording_cannot_be_rerun() {
         .unwrap_err()
         .to_string();
     assert!(error.contains("--model DIR"), "{error}");
+    // A crashed calibrated run (no result record) is known by its mission
+    // file, even when a model is given.
+    let crashed = RecordingMetadata {
+        mission_classifier_kind: Some("calibrated".into()),
+        ..unnamed
+    };
+    let error = classifier_for(&crashed, Some(Path::new("models/x")), "run.mcap")
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("calibrated"), "{error}");
 }
 
 #[test]
