@@ -594,8 +594,10 @@ pub fn random_scene(
         ));
         scattered -= 1;
     }
+    // TOML integers are i64: the scatter gets the seed's low 63 bits.
+    let scatter_seed = seed & i64::MAX as u64;
     text.push_str(&format!(
-        "[scatter]\nseed = {seed}\ncount = {scattered}\nnames = [{}]\nmin_gap_m = 0.03\n",
+        "[scatter]\nseed = {scatter_seed}\ncount = {scattered}\nnames = [{}]\nmin_gap_m = 0.03\n",
         others.join(", ")
     ));
     Scene::parse(
@@ -794,5 +796,16 @@ mod tests {
                 assert_eq!(again, absent);
             }
         }
+        // Campaign seeds use all 64 bits (TOML integers do not).
+        let big = random_scene(
+            &m.catalogue,
+            bounds,
+            m.spec.target,
+            3,
+            TargetPresence::Present,
+            u64::MAX - 5,
+        )
+        .unwrap();
+        assert_eq!(big.placements.len(), 3);
     }
 }

@@ -180,6 +180,8 @@ fn a_small_campaign_and_its_merged_shards_agree() {
     };
     let (w, m) = (read(&whole), read(&merged));
     assert_eq!(w["missions"].as_array().unwrap().len(), 4);
+    assert_eq!(w["summary"]["errors"], 0, "{}", w["missions"]);
+    assert_eq!(w["summary"]["runs"], 4);
     // The same missions, whichever machine ran them (wall time aside).
     let strip = |v: &serde_json::Value| {
         let mut v = v["missions"].clone();

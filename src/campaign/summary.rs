@@ -154,24 +154,27 @@ fn outcome_key(o: MissionOutcome) -> &'static str {
     crate::summary_svg::outcome_name(o)
 }
 
-/// A failure's cause: the reason up to its first `:` or `(`, for aborted
-/// missions; the outcome otherwise.
+/// A failure's cause: for aborted missions the reason up to its first
+/// number or `(`, without the hand; the outcome otherwise.
 fn failure_cause(r: &MissionReport, present: Option<bool>) -> Option<String> {
     match (r.outcome, present) {
         (MissionOutcome::Retrieved, _) | (MissionOutcome::NotFound, Some(false)) => None,
         (MissionOutcome::NotFound, _) => Some("not_found with the target present".to_string()),
         (MissionOutcome::WrongObject, _) => Some("wrong_object".to_string()),
         (MissionOutcome::Aborted, _) => {
-            let head = r
+            // "safety: right hand skin cell 35 felt 15.1 N > ..." groups as
+            // "safety: hand skin cell": up to the first number, hands dropped.
+            let head: String = r
                 .reason
-                .split([':', '('])
+                .split(|c: char| c.is_ascii_digit() || c == '(')
                 .next()
                 .unwrap_or("")
-                .trim()
-                .to_string();
+                .replace("left ", "")
+                .replace("right ", "");
+            let head = head.trim().trim_end_matches(':').trim();
             Some(format!(
                 "aborted: {}",
-                if head.is_empty() { "no reason" } else { &head }
+                if head.is_empty() { "no reason" } else { head }
             ))
         }
     }
