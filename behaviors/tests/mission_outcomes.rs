@@ -106,3 +106,50 @@ fn an_absent_target_is_not_found_with_at_least_99_percent_coverage() {
         .all(|c| c.belief.label.object == "mug" && !c.taken_as_target));
     assert!(report.identified.is_none());
 }
+
+/// Retrieves a lone tomato soup can of `weight`; returns the mean
+/// allocated grip force per hand and how high the can ended above its rest.
+fn retrieve_can(weight: &str, class: WeightClass, seed: u64) -> (f64, f64) {
+    let config = sim_config(seed);
+    let scene = scene(
+        &format!(
+            "[[object]]\nname = \"tomato_soup_can\"\nweight = \"{weight}\"\nposition_m = [0.25, 0.15]\n"
+        ),
+        &config,
+    );
+    let robot = SimRobot::new(config, &scene).unwrap();
+    let mut mission =
+        Mission::new(spec("tomato_soup_can", class, seed), robot, perfect(seed)).unwrap();
+    let outcome = run_to_end(&mut mission);
+    let report = mission.report(0.0);
+    for n in mission.notes() {
+        eprintln!("note: {n}");
+    }
+    assert_eq!(
+        outcome,
+        MissionOutcome::Retrieved,
+        "{weight}: {}",
+        report.reason
+    );
+    let can = &mission.robot().ground_truth().objects[0];
+    let grip = 0.5 * (report.grip_force_n.left + report.grip_force_n.right);
+    eprintln!(
+        "{weight}: grip {grip:.2} N per hand, can at z {:.3} m, held {:.2} s",
+        can.pose.translation.z, report.hold_time_s
+    );
+    (grip, can.pose.translation.z - 0.0505)
+}
+
+#[test]
+fn a_heavy_target_gets_more_grip_force_than_a_light_one_and_both_are_lifted() {
+    let (light_n, light_rise) = retrieve_can("light", WeightClass::Light, 7);
+    let (heavy_n, heavy_rise) = retrieve_can("heavy", WeightClass::Heavy, 7);
+    assert!(
+        heavy_n > 1.5 * light_n,
+        "heavy {heavy_n} N vs light {light_n} N"
+    );
+    // Held at the top without slipping: the can rose with the hands (10 cm).
+    for (w, rise) in [("light", light_rise), ("heavy", heavy_rise)] {
+        assert!(rise > 0.085, "the {w} can rose only {rise} m");
+    }
+}
