@@ -184,15 +184,20 @@ fn push_features(
     frames: &[Observation],
     config: &PerceptionConfig,
 ) -> (Vec<handsight_perception::FrameFeatures>, [bool; 88]) {
+    hands_features(frames, config, &[Hand::Left])
+}
+
+fn hands_features(
+    frames: &[Observation],
+    config: &PerceptionConfig,
+    hands: &[Hand],
+) -> (Vec<handsight_perception::FrameFeatures>, [bool; 88]) {
     let mut mask = [false; 88];
     let features = frames
         .iter()
         .map(|o| {
-            let (f, m) = frame_features(
-                PerHand::new(Some(&o.hands.left), None),
-                &config.representation,
-            )
-            .unwrap();
+            let active = PerHand::from_fn(|h| hands.contains(&h).then(|| &o.hands[h]));
+            let (f, m) = frame_features(active, &config.representation).unwrap();
             mask = m;
             f
         })
@@ -200,9 +205,59 @@ fn push_features(
     (features, mask)
 }
 
-/// Records 200 cycles; the left hand's push over frames 20..=169 is
-/// classified with `classifier` and its belief recorded at cycle 170,
-/// its object decision shifted by `tamper` classes.
+/// The belief of `hands`' frames `range` with `classifier` (push
+/// `push_index`, 0: verification), its object decision shifted by `tamper`.
+fn belief(
+    classifier: &mut LearnedClassifier,
+    frames: &[Observation],
+    range: std::ops::Range<usize>,
+    hands: &[Hand],
+    push_index: u32,
+    tamper: usize,
+) -> BeliefEvent {
+    let spec = spec();
+    let (features, mask) = hands_features(&frames[range.clone()], &spec.perception, hands);
+    let push = classify_push(
+        classifier,
+        &features,
+        mask,
+        Availability::all(),
+        &spec.perception.windowing,
+    )
+    .unwrap();
+    let VoteOutcome::Decided(vote) = push.vote else {
+        panic!("a 150-frame push has windows")
+    };
+    let decision = Label::new(
+        (vote.object.class + tamper) % OBJECT_CLASSES,
+        WeightClass::from_index(vote.weight.class).unwrap(),
+    )
+    .unwrap();
+    BeliefEvent {
+        contact_id: 1,
+        push_index,
+        stage: if push_index == 0 {
+            BeliefStage::Verification
+        } else {
+            BeliefStage::SingleHand
+        },
+        hands: hands.to_vec(),
+        start_time_s: frames[range.start].time_s,
+        end_time_s: frames[range.end - 1].time_s,
+        windows: push.posteriors.len(),
+        posterior: push.posteriors[0].clone(),
+        decision,
+        object_confidence: vote.object.confidence,
+        weight_confidence: vote.weight.confidence,
+        combined: decision,
+        combined_confidence: vote.object.confidence,
+    }
+}
+
+/// Records 200 cycles: the left hand's push over frames 20..=169 is
+/// classified with `classifier` and its belief recorded at cycle 170, its
+/// object decision shifted by `tamper` classes; a verification of both
+/// hands over frames 40..=189 is recorded at cycle 190.
 fn record_mission(
     path: &Path,
     classifier: &mut LearnedClassifier,
@@ -225,44 +280,17 @@ fn record_mission_with(
     let layout = SkinLayout::tomm_hand();
     let frames: Vec<Observation> = (0..200).map(|i| observation(i, &layout)).collect();
     let corrected: Vec<Observation> = frames.iter().cloned().map(correct).collect();
-    let (features, mask) = push_features(&corrected[20..170], &spec.perception);
-    let push = classify_push(
-        classifier,
-        &features,
-        mask,
-        Availability::all(),
-        &spec.perception.windowing,
-    )
-    .unwrap();
-    let VoteOutcome::Decided(vote) = push.vote else {
-        panic!("a 150-frame push has windows")
-    };
-    let decision = Label::new(
-        (vote.object.class + tamper) % OBJECT_CLASSES,
-        WeightClass::from_index(vote.weight.class).unwrap(),
-    )
-    .unwrap();
-    let event = BeliefEvent {
-        contact_id: 1,
-        push_index: 1,
-        stage: BeliefStage::SingleHand,
-        hands: vec![Hand::Left],
-        start_time_s: frames[20].time_s,
-        end_time_s: frames[169].time_s,
-        windows: push.posteriors.len(),
-        posterior: push.posteriors[0].clone(),
-        decision,
-        object_confidence: vote.object.confidence,
-        weight_confidence: vote.weight.confidence,
-        combined: decision,
-        combined_confidence: vote.object.confidence,
-    };
+    let single = belief(classifier, &corrected, 20..170, &[Hand::Left], 1, tamper);
+    let verification = belief(classifier, &corrected, 40..190, &Hand::BOTH, 0, 0);
     let mut recording =
         MissionRecording::create(path, "name = \"recording_test\"\n", &spec).unwrap();
     for (i, obs) in frames.iter().enumerate() {
         let mut cycle = cycle_record(i, obs.clone(), &spec.perception);
         if i == 170 {
-            cycle.beliefs.push(event.clone());
+            cycle.beliefs.push(single.clone());
+        }
+        if i == 190 {
+            cycle.beliefs.push(verification.clone());
         }
         recording.write_cycle(&cycle).unwrap();
     }
@@ -271,8 +299,8 @@ fn record_mission_with(
         .unwrap();
     // Per cycle: /tf, 4 per hand (pose, velocity, wrench, skin), 2
     // commands, 3 per hand (cloud, 2 virtual wrenches) = 17; once: 2 cell
-    // frame arrays, 1 transition, 2 belief messages, 1 outcome; 3 maps.
-    assert_eq!(count, 200 * 17 + 2 + 1 + 2 + 1 + 3);
+    // frame arrays, 1 transition, 4 belief messages, 1 outcome; 3 maps.
+    assert_eq!(count, 200 * 17 + 2 + 1 + 4 + 1 + 3);
     frames
 }
 
@@ -306,7 +334,7 @@ fn a_recorded_mission_reads_back_whole() {
     // Maps came every 0.5 s: recorded at 0 and 1 s (1 s apart at least),
     // and the last one (1.5 s) at the end.
     assert_eq!(count("/map/voxels"), 3);
-    assert_eq!(count("/perception/beliefs"), 2);
+    assert_eq!(count("/perception/beliefs"), 4);
     assert_eq!(count("/tree/transitions"), 1);
     let outcome = summary
         .mission_outcome
@@ -369,8 +397,13 @@ fn the_rerun_reproduces_recorded_beliefs_and_reports_a_tampered_one() {
         let mut loaded = classifier_for(&metadata, None, "test").unwrap();
         let mut reader = RecordingReader::open(path).unwrap();
         let report = rerun_beliefs(&mut reader, &metadata, &mut loaded, &mut |o| o).unwrap();
-        assert_eq!(report.checks.len(), 1);
+        assert_eq!(report.checks.len(), 2);
         assert_eq!(report.frames, 200);
+        // The bimanual verification is reproduced in both files.
+        let both = &report.checks[1];
+        assert_eq!(both.belief.hands, Hand::BOTH.to_vec());
+        assert_eq!(both.belief.stage, "verification");
+        assert!(both.differences.is_empty(), "{both}");
         let check = &report.checks[0];
         assert_eq!(check.frames, 150);
         let text = check.to_string();
@@ -460,7 +493,7 @@ fn the_rerun_applies_the_skin_baseline_the_mission_classified_with() {
     assert_eq!(same.differing(), 0, "{}", same.checks[0]);
     // Without it (or with another one) the classifier sees other forces.
     let raw = rerun(&mut |o| o);
-    assert_eq!(raw.differing(), 1, "{}", raw.checks[0]);
+    assert_eq!(raw.differing(), 2, "{}", raw.checks[0]);
     assert!(
         raw.checks[0].to_string().contains("confidence"),
         "{}",
