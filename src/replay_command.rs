@@ -11,7 +11,7 @@ use std::process::ExitCode;
 use anyhow::Context;
 use clap::Args;
 use handsight_behaviors::mission::SkinBaseline;
-use handsight_bridge::mcap::sample::write_sample_mission;
+use handsight_bridge::mcap::sample::{write_sample_mission, write_sample_robot_boundary};
 use handsight_bridge::mcap::{summarize, Recorder, RecorderOptions, RecordingReader};
 use handsight_robot::Observation;
 
@@ -19,6 +19,23 @@ use crate::recording::rerun_perception::{
     classifier_for, rerun_beliefs, RerunReport, CONFIDENCE_TOLERANCE,
 };
 use crate::recording::RecordingMetadata;
+
+/// `print!` that ignores a closed stdout (`handsight replay FILE | head`)
+/// instead of panicking.
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = write!(std::io::stdout(), $($arg)*);
+    }};
+}
+
+/// `println!` that ignores a closed stdout.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
 
 /// Arguments of `handsight replay`.
 #[derive(Args)]
@@ -45,6 +62,10 @@ pub struct ReplayArgs {
     /// With --write-sample: control cycles at 100 Hz.
     #[arg(long, default_value_t = 300)]
     cycles: u64,
+    /// With --write-sample: write the robot boundary's topics instead
+    /// (ObservationWriter frames with a gripper and pose commands).
+    #[arg(long)]
+    robot_boundary: bool,
 }
 
 /// Prints the summary. Exit status 0 for a whole recording, 2 for one read
@@ -55,7 +76,7 @@ pub fn run(args: ReplayArgs) -> ExitCode {
     if args.write_sample {
         return match write_sample(&args) {
             Ok(count) => {
-                println!("wrote {count} messages to {}", args.file.display());
+                outln!("wrote {count} messages to {}", args.file.display());
                 ExitCode::SUCCESS
             }
             Err(error) => {
@@ -75,7 +96,7 @@ pub fn run(args: ReplayArgs) -> ExitCode {
     }
     match summarize(&args.file) {
         Ok(summary) => {
-            print!("{}: {summary}", args.file.display());
+            out!("{}: {summary}", args.file.display());
             if summary.stop.is_some() {
                 ExitCode::from(2)
             } else {
@@ -104,7 +125,7 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
             }
         })?;
     let mut classifier = classifier_for(&metadata, args.model.as_deref(), &file)?;
-    println!(
+    outln!(
         "{file}: mission {}, re-running its beliefs with {}",
         metadata.mission,
         match &args.model {
@@ -123,11 +144,11 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
                     "{file}: skin baseline tau {tau_s} s at {rate_hz} Hz: both must be finite and > 0"
                 );
             }
-            println!("{file}: skin force baseline tau {tau_s} s at {rate_hz} Hz, as the mission");
+            outln!("{file}: skin force baseline tau {tau_s} s at {rate_hz} Hz, as the mission");
             Some((SkinBaseline::new(tau_s), 1.0 / rate_hz))
         }
         _ => {
-            println!(
+            outln!(
                 "{file}: no skin force baseline (the recording names no skin_baseline_tau_s and \
                  --skin-baseline-tau-s is not given): frames are classified as recorded"
             );
@@ -150,13 +171,13 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
 fn rerun_exit(args: &ReplayArgs, report: &RerunReport) -> ExitCode {
     let file = args.file.display();
     for check in &report.checks {
-        println!("{file}: {check}");
+        outln!("{file}: {check}");
     }
     if let Some(stop) = &report.stop {
-        println!("{file}: {stop}; the beliefs before it were checked");
+        outln!("{file}: {stop}; the beliefs before it were checked");
     }
     let differing = report.differing();
-    println!(
+    outln!(
         "{file}: {} of {} beliefs reproduced from {} recorded frames (decisions and window \
          counts exact, confidences within {CONFIDENCE_TOLERANCE})",
         report.checks.len() - differing,
@@ -174,8 +195,12 @@ fn rerun_exit(args: &ReplayArgs, report: &RerunReport) -> ExitCode {
 
 fn write_sample(args: &ReplayArgs) -> anyhow::Result<u64> {
     let mut recorder = Recorder::create(&args.file, RecorderOptions::default())?;
-    let count = write_sample_mission(&mut recorder, args.cycles)
-        .with_context(|| format!("writing {}", args.file.display()))?;
+    let count = if args.robot_boundary {
+        write_sample_robot_boundary(&mut recorder, args.cycles)
+    } else {
+        write_sample_mission(&mut recorder, args.cycles)
+    }
+    .with_context(|| format!("writing {}", args.file.display()))?;
     recorder.finish()?;
     Ok(count)
 }

@@ -258,3 +258,25 @@ proptest::proptest! {
 thread_local! {
     static RECORDING: (Vec<Observation>, Vec<u8>) = record(40, 8 * 1024);
 }
+
+#[test]
+fn the_robot_boundary_sample_reads_back_with_its_gripper() {
+    let mut recorder = Recorder::new(
+        Cursor::new(Vec::new()),
+        RecorderOptions::default(),
+        "<memory>",
+    )
+    .unwrap();
+    let written =
+        handsight_bridge::mcap::sample::write_sample_robot_boundary(&mut recorder, 50).unwrap();
+    // Per frame: /tf, gripper state, 4 per hand, a twist and a pose
+    // command and the gripper width (13); the cell frames once per hand.
+    assert_eq!(written, 50 * 13 + 2);
+    let bytes = recorder.finish().unwrap().into_inner();
+    let read: Vec<Observation> = ObservationReader::new(RecordingReader::from_bytes(&bytes))
+        .map(Result::unwrap)
+        .collect();
+    assert_eq!(read.len(), 50);
+    assert!(read.iter().all(|o| o.gripper.is_some()));
+    assert!(read.iter().all(|o| o.validate(44).is_ok()));
+}

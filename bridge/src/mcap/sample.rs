@@ -388,3 +388,58 @@ pub fn write_sample_mission<W: Write + Seek>(
     )?;
     Ok(written + 1)
 }
+
+/// Writes `frames` synthetic frames of the robot boundary through
+/// [`ObservationWriter`](super::ObservationWriter), with the devices and
+/// commands a short simulated mission does not use (a gripper's state and
+/// width command, pose targets), so the Python readers check those types
+/// too. Deterministic; returns the messages written.
+pub fn write_sample_robot_boundary<W: Write + Seek>(
+    recorder: &mut Recorder<W>,
+    frames: u64,
+) -> Result<u64, BridgeError> {
+    use handsight_robot::{
+        Command, EePose, GripperObservation, HandCommand, HandObservation, Observation, PerHand,
+        SkinLayout, Twist as RobotTwist,
+    };
+    use nalgebra::{UnitQuaternion, Vector3 as NaVector3};
+
+    let layout = SkinLayout::tomm_hand();
+    let mut writer = super::ObservationWriter::register(recorder)?;
+    let mut written = 0;
+    for i in 0..frames {
+        let t = i as f64 * CYCLE_NS as f64 * 1e-9;
+        let pose = |y: f64| {
+            EePose::new(
+                NaVector3::new(0.3 + 0.05 * t.sin(), y, 0.1),
+                UnitQuaternion::from_euler_angles(0.0, 0.0, 0.2 * t),
+            )
+        };
+        let mut hands = PerHand::new(
+            HandObservation::idle(pose(0.2), &layout),
+            HandObservation::idle(pose(-0.2), &layout),
+        );
+        for (k, cell) in hands.left.skin.cells.iter_mut().enumerate() {
+            let s = (3.0 * t + 0.3 * k as f64).sin();
+            cell.proximity_raw = 0.5 + 0.5 * s;
+            cell.distance_m = (s > 0.0).then_some(0.02 * s);
+            cell.forces_n = [0.1 * (1.0 + s), 0.0, 0.05];
+            cell.valid = k != 3;
+        }
+        let mut observation = Observation::new(t, hands);
+        observation.gripper = Some(GripperObservation {
+            width_m: 0.04 + 0.01 * t.cos(),
+            force_n: 2.0 + t.sin(),
+        });
+        written += writer.write_observation(recorder, &observation)?;
+        let mut command = Command::hold();
+        command.hands.left = HandCommand::Twist(RobotTwist::new(
+            NaVector3::new(0.02, 0.0, 0.0),
+            NaVector3::zeros(),
+        ));
+        command.hands.right = HandCommand::Pose(pose(-0.25));
+        command.gripper_width_m = Some(0.03);
+        written += writer.write_command(recorder, t, &command)?;
+    }
+    Ok(written)
+}
