@@ -5,7 +5,9 @@
 //! wrench and the virtual skin wrenches are single-hand quantities in the
 //! paper (7-D, 6-D, 2 x 6): they come from the *primary* hand, the left one
 //! when it is active, else the right. In a bimanual frame the right hand
-//! therefore enters only through its points and raw signals.
+//! therefore enters only through its points and raw signals. With
+//! `points_relative_to_hand`, the active points are given relative to the
+//! primary hand's position (world axes).
 
 use handsight_robot::{HandObservation, PerHand, CELLS_PER_HAND};
 
@@ -51,6 +53,16 @@ pub fn frame_features(
         .zip(skin_wrenches(obs, config)?.to_array())
     {
         *d = s as f32;
+    }
+    if config.points_relative_to_hand {
+        let origin = obs.pose.position_m;
+        for (point, active) in f.point_cloud.iter_mut().zip(&cloud.mask) {
+            if *active {
+                for (c, o) in point.iter_mut().zip(origin.iter()) {
+                    *c -= *o as f32;
+                }
+            }
+        }
     }
     for (d, s) in f.pose.iter_mut().zip(obs.pose.to_array()) {
         *d = s as f32;

@@ -20,6 +20,15 @@ pub struct RepresentationConfig {
     pub proximity_gain_n: f64,
     /// `w_f` of eq. 7: gain on the summed sub-electrode forces, dimensionless.
     pub force_gain: f64,
+    /// Whether the classifier's point cloud ([`crate::frame_features`])
+    /// gives each point relative to the primary hand's position (world
+    /// axes) instead of in the world: the cloud anchored to the EE pose,
+    /// so that an object's shape does not depend on where it stands (the
+    /// pose modality still carries the position). The map's cloud
+    /// ([`crate::tactile_point_cloud`]) is always in the world. A model is
+    /// trained and used with one setting (its card says which).
+    #[serde(default)]
+    pub points_relative_to_hand: bool,
 }
 
 impl Default for RepresentationConfig {
@@ -29,6 +38,7 @@ impl Default for RepresentationConfig {
             force_full_scale_n: 5.0,
             proximity_gain_n: 1.0,
             force_gain: 1.0,
+            points_relative_to_hand: false,
         }
     }
 }

@@ -11,7 +11,8 @@ use crate::{
 /// before normalisation: m, N, N m, dimensionless proximity).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FrameFeatures {
-    /// `P_t`, 88 x 6, row per cell: `x, y, z` (m, world frame) and `r, g, b`.
+    /// `P_t`, 88 x 6, row per cell: `x, y, z` (m, world frame, or relative
+    /// to the primary hand with `points_relative_to_hand`) and `r, g, b`.
     pub point_cloud: [[f32; POINT_FEATURES]; CELLS],
     /// `s_t`, 3 x 88, channel-major: 88 proximities, 88 forces (N), 88
     /// distances (m, `rho`).

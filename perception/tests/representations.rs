@@ -232,6 +232,25 @@ fn frame_features_layout_and_bad_frames() {
         "the primary (left) hand's pose"
     );
     assert_eq!(f.wrist_wrench[2], -4.0);
+    let relative = RepresentationConfig {
+        points_relative_to_hand: true,
+        ..config.clone()
+    };
+    let (g, _) = frame_features(PerHand::new(Some(&left), Some(&right)), &relative).unwrap();
+    for k in [0, 5, 43, 44, 87] {
+        for c in 0..3 {
+            let expected = f.point_cloud[k][c] - f.pose[c];
+            assert!(
+                (g.point_cloud[k][c] - expected).abs() < 1e-6,
+                "point {k}[{c}]"
+            );
+        }
+        assert_eq!(
+            g.point_cloud[k][3..],
+            f.point_cloud[k][3..],
+            "colours unchanged"
+        );
+    }
     let (f, mask) = frame_features(PerHand::new(None, Some(&right)), &config).unwrap();
     assert!(!mask[0] && mask[44]);
     assert_eq!(f.pose[6], 1.0);
