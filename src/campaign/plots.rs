@@ -14,7 +14,7 @@ const HEIGHT: f64 = 400.0;
 const LEFT: f64 = 70.0;
 const RIGHT: f64 = 20.0;
 const TOP: f64 = 60.0;
-const BOTTOM: f64 = 80.0;
+const BOTTOM: f64 = 90.0;
 const PALETTE: [&str; 4] = ["#1f6fd1", "#2e9d3a", "#e07b00", "#b23ab0"];
 
 /// One group of bars (one category), a value per series.
@@ -124,13 +124,19 @@ pub fn bar_chart(
                 }
             }
         }
-        let _ = writeln!(
-            svg,
-            r#"<text x="{:.1}" y="{:.1}" text-anchor="middle">{}</text>"#,
-            gx + group_w * 0.4,
-            TOP + plot_h + 18.0,
-            escape(&g.label)
-        );
+        // Long category names wrap under their bars (about 6.5 px a glyph).
+        let chars = ((group_w * 0.95) / 6.5).max(6.0) as usize;
+        let cx = gx + group_w * 0.4;
+        let _ = write!(svg, r#"<text text-anchor="middle" font-size="11">"#);
+        for (k, line) in wrap(&g.label, chars).iter().enumerate() {
+            let _ = write!(
+                svg,
+                r#"<tspan x="{cx:.1}" y="{:.1}">{}</tspan>"#,
+                TOP + plot_h + 16.0 + 13.0 * k as f64,
+                escape(line)
+            );
+        }
+        let _ = writeln!(svg, "</text>");
     }
     let _ = writeln!(
         svg,
@@ -156,6 +162,23 @@ pub fn bar_chart(
     }
     let _ = writeln!(svg, "</svg>");
     svg
+}
+
+/// Splits `text` at spaces into lines of at most about `width` characters.
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let last = lines.last_mut().expect("never empty");
+        if !last.is_empty() && last.len() + 1 + word.len() > width {
+            lines.push(word.to_string());
+        } else {
+            if !last.is_empty() {
+                last.push(' ');
+            }
+            last.push_str(word);
+        }
+    }
+    lines
 }
 
 fn format_value(v: f64) -> String {

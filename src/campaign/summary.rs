@@ -155,7 +155,7 @@ fn outcome_key(o: MissionOutcome) -> &'static str {
 }
 
 /// A failure's cause: for aborted missions the reason up to its first
-/// number or `(`, without the hand; the outcome otherwise.
+/// number, `(` or `[`, without the hand; the outcome otherwise.
 fn failure_cause(r: &MissionReport, present: Option<bool>) -> Option<String> {
     match (r.outcome, present) {
         (MissionOutcome::Retrieved, _) | (MissionOutcome::NotFound, Some(false)) => None,
@@ -166,7 +166,7 @@ fn failure_cause(r: &MissionReport, present: Option<bool>) -> Option<String> {
             // "safety: hand skin cell": up to the first number, hands dropped.
             let head: String = r
                 .reason
-                .split(|c: char| c.is_ascii_digit() || c == '(')
+                .split(|c: char| c.is_ascii_digit() || c == '(' || c == '[')
                 .next()
                 .unwrap_or("")
                 .replace("left ", "")
