@@ -346,7 +346,9 @@ impl<R: Robot> Mission<R> {
         }
     }
 
-    /// The report so far; see [`super::report_builder`].
+    /// The report so far (`ground_truth: None`: the caller scores it against
+    /// the simulator); `wall_time_s` is given by the caller, the runtime
+    /// never reads the wall clock.
     pub fn report(&self, wall_time_s: f64) -> MissionReport {
         super::report_builder::build(self, wall_time_s)
     }

@@ -41,7 +41,8 @@ fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
 }
 
 /// Synthesises an opposing two-hand grasp from the contact as it lies now
-/// ([`GRASP_CLOUD_POINTS`]; deterministic, narrowest axis first), moves
+/// (its last 300 contact points, mirrored through the estimated centre;
+/// deterministic, narrowest axis first), moves
 /// both hands to it,
 /// closes in to the 0.3 N contact threshold, records both hands and has
 /// the runtime classify the squeeze with both hands' tokens active.
