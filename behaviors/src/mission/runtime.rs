@@ -87,6 +87,7 @@ impl<R: Robot> Mission<R> {
             bimanual: None,
             encounters: PerHand::default(),
             fresh_contact_s: PerHand::default(),
+            sweep_progress: PerHand::new((f64::INFINITY, 0.0), (f64::INFINITY, 0.0)),
             contacts: Vec::new(),
             outcome: None,
             beliefs: Vec::new(),

@@ -200,7 +200,7 @@ fn step_arm<R>(
 /// Follows the arm's search lanes; stops and opens a contact when the hand
 /// meets an object that is not already marked.
 fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, MissionError> {
-    let skills = &w.spec.runtime.skills;
+    let skills = w.spec.runtime.skills.clone();
     let regions = w.map.collision_regions();
     let set = &w.contact_sets[hand];
     let cells = &w.observation.hands[hand].skin.cells;
@@ -238,22 +238,52 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
         return Ok(STOP);
     }
     let pose = w.observation.hands[hand].pose;
+    let stall_limit_s = skills.sweep_stall_s;
+    let (best_m, stalled_s) = &mut w.sweep_progress[hand];
     let search = w.search.arm_mut(arm_of(hand));
+    let mut skipped = None;
+    let mut command = STOP;
     while let Some(next) = search.next_pose() {
         let target = robot_pose(&next);
-        if crate::skills::distance_m(&pose, &target) < skills.waypoint_tolerance_m {
+        let d = crate::skills::distance_m(&pose, &target);
+        if d < skills.waypoint_tolerance_m {
             search.advance();
+            *best_m = f64::INFINITY;
+            *stalled_s = 0.0;
+            continue;
+        }
+        // A hand held back by something the skin does not feel makes no
+        // progress: after `sweep_stall_s` the waypoint is given up.
+        if d < *best_m - 0.001 {
+            *best_m = d;
+            *stalled_s = 0.0;
+        } else {
+            *stalled_s += dt_s;
+        }
+        if *stalled_s > stall_limit_s {
+            skipped = Some(next.translation.vector);
+            search.advance();
+            *best_m = f64::INFINITY;
+            *stalled_s = 0.0;
             continue;
         }
         // Lane waypoints are 1 cm apart: sweep through them at full speed.
-        return Ok(HandCommand::Twist(move_through(
+        command = HandCommand::Twist(move_through(
             &pose,
             &target,
             skills.rotation_gain_per_s,
             skills.sweep_speed_m_per_s,
-        )));
+        ));
+        break;
     }
-    Ok(STOP)
+    if let Some(p) = skipped {
+        w.note(format!(
+            "{} hand made no progress for {stall_limit_s} s; waypoint {:?} skipped",
+            hand.name(),
+            [p.x, p.y, p.z]
+        ));
+    }
+    Ok(command)
 }
 
 /// Classifies a finished push (or squeeze) of contact `id`, records it on

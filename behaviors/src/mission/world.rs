@@ -102,6 +102,9 @@ pub struct MissionWorld {
     pub bimanual: Option<BimanualTask>,
     /// A sweep that met an object leaves the new contact here.
     pub encounters: PerHand<Option<u32>>,
+    /// Each sweeping hand's closest approach to its current waypoint, m,
+    /// and how long it has not got closer, s.
+    pub sweep_progress: PerHand<(f64, f64)>,
     /// How long each sweeping hand has felt fresh contact without a pause, s.
     pub fresh_contact_s: PerHand<f64>,
     /// Every contact, in the order met.

@@ -12,6 +12,9 @@ use crate::mission::MissionError;
 pub struct SkillsConfig {
     /// Hand speed along the zig-zag lanes, m/s (not in the paper).
     pub sweep_speed_m_per_s: f64,
+    /// A sweeping hand that gets no closer to its waypoint for this long
+    /// gives the waypoint up, s.
+    pub sweep_stall_s: f64,
     /// Hand speed for repositioning and grasp approaches, m/s.
     pub transit_speed_m_per_s: f64,
     /// Proportional gain of pose tracking, 1/s: commanded speed per metre
@@ -63,6 +66,7 @@ impl Default for SkillsConfig {
     fn default() -> Self {
         Self {
             sweep_speed_m_per_s: 0.05,
+            sweep_stall_s: 3.0,
             transit_speed_m_per_s: 0.08,
             position_gain_per_s: 4.0,
             rotation_gain_per_s: 3.0,
@@ -91,6 +95,7 @@ impl SkillsConfig {
         let positive = [
             ("sweep_speed_m_per_s", self.sweep_speed_m_per_s, 1.0),
             ("transit_speed_m_per_s", self.transit_speed_m_per_s, 1.0),
+            ("sweep_stall_s", self.sweep_stall_s, 600.0),
             ("position_gain_per_s", self.position_gain_per_s, 100.0),
             ("rotation_gain_per_s", self.rotation_gain_per_s, 100.0),
             ("waypoint_tolerance_m", self.waypoint_tolerance_m, 0.1),
