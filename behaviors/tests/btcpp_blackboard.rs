@@ -38,6 +38,42 @@ fn subtree_remapping_autoremap_and_isolation() {
     assert_eq!(bb.get("object"), None);
 }
 
+/// BT.CPP `recursivelyCreateSubtree` sets a SubTree's literal attributes
+/// with autoremapping off: under `_autoremap="true"` a literal `hand="left"`
+/// stays in the subtree (two subtrees with different literals see their own)
+/// and never overwrites the parent's entry of the same name.
+#[test]
+fn subtree_literals_stay_local_under_autoremap() {
+    let xml = r#"
+<root BTCPP_format="4" main_tree_to_execute="Main">
+  <BehaviorTree ID="Main">
+    <Sequence>
+      <Script code=" hand:='parent' "/>
+      <SubTree ID="ArmA" _autoremap="true" hand="left"/>
+      <SubTree ID="ArmB" hand="right" _autoremap="true"/>
+    </Sequence>
+  </BehaviorTree>
+  <BehaviorTree ID="ArmA">
+    <Script code=" a_seen:=hand "/>
+  </BehaviorTree>
+  <BehaviorTree ID="ArmB">
+    <Script code=" b_seen:=hand "/>
+  </BehaviorTree>
+</root>"#;
+    let reg = Registry::with_builtins();
+    let mut tree = reg.create_tree_from_text(xml, None).unwrap();
+    assert_eq!(tick_at(&mut tree, 0), Success);
+    let bb = tree.blackboard();
+    assert_eq!(
+        bb.get("hand"),
+        Some(Value::str("parent")),
+        "a literal must not leak into the parent"
+    );
+    // `a_seen` and `b_seen` are autoremapped into the parent's scope.
+    assert_eq!(bb.get("a_seen"), Some(Value::str("left")));
+    assert_eq!(bb.get("b_seen"), Some(Value::str("right")));
+}
+
 fn typed_registry() -> Registry {
     let mut reg = Registry::with_builtins();
     reg.register_sync_action(

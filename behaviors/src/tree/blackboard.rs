@@ -259,6 +259,15 @@ impl Blackboard {
             .map_err(|why| format!("blackboard entry [{key}]: {why}"))
     }
 
+    /// Writes a value into this scope itself, never through a remapping or
+    /// autoremapping (a SubTree's literal port values).
+    pub fn set_local(&self, key: &str, value: impl Into<Value>) -> Result<(), String> {
+        let autoremap = std::mem::replace(&mut self.state().autoremap, false);
+        let result = self.set(key, value);
+        self.state().autoremap = autoremap;
+        result
+    }
+
     /// The keys stored in this scope itself (not its parent), sorted.
     pub fn keys(&self) -> Vec<String> {
         let mut keys: Vec<String> = self.state().entries.keys().cloned().collect();

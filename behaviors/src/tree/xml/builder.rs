@@ -498,7 +498,10 @@ impl<'a> Builder<'a> {
             match remapped_key(n, &attr.value) {
                 Some(parent_key) => child_bb.add_remapping(n, parent_key),
                 None => {
-                    if let Err(why) = child_bb.set(n, Value::str(&attr.value)) {
+                    // A literal belongs to the subtree's own scope even under
+                    // `_autoremap`, as in BT.CPP (which turns autoremapping
+                    // off while it sets the constant).
+                    if let Err(why) = child_bb.set_local(n, Value::str(&attr.value)) {
                         self.diag_attr(el, attr, &id, why);
                     }
                 }
