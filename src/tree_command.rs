@@ -64,6 +64,16 @@ pub struct RunArgs {
     wall_clock: bool,
 }
 
+/// The built-in nodes and handsight's task nodes: every tree under
+/// `configs/` checks and shows, and `models` lists them all for Groot2. The
+/// task nodes only tick inside a mission (`handsight run`); ticked by `tree
+/// run` they return an error naming the node.
+fn registry() -> Registry {
+    let mut registry = Registry::with_builtins();
+    handsight_behaviors::tasks::register_task_nodes(&mut registry);
+    registry
+}
+
 /// Runs a `tree` subcommand; errors go to stderr with exit code 2.
 pub fn run(command: TreeCommand) -> ExitCode {
     let result = match command {
@@ -71,7 +81,7 @@ pub fn run(command: TreeCommand) -> ExitCode {
         TreeCommand::Check { file } => check(&file),
         TreeCommand::Show { file, tree } => show(&file, tree.as_deref()),
         TreeCommand::Models => {
-            print!("{}", Registry::with_builtins().tree_nodes_model_xml());
+            print!("{}", registry().tree_nodes_model_xml());
             Ok(ExitCode::SUCCESS)
         }
     };
@@ -82,7 +92,7 @@ pub fn run(command: TreeCommand) -> ExitCode {
 }
 
 fn run_tree(args: &RunArgs) -> anyhow::Result<ExitCode> {
-    let registry = Registry::with_builtins();
+    let registry = registry();
     let doc = TreeDocument::from_file(&args.file);
     let blackboard = Blackboard::new_root();
     for assignment in &args.set {
@@ -176,7 +186,7 @@ fn blackboard_json(bb: &Blackboard) -> serde_json::Value {
 }
 
 fn check(file: &Path) -> anyhow::Result<ExitCode> {
-    let registry = Registry::with_builtins();
+    let registry = registry();
     let doc = TreeDocument::from_file(file);
     let problems = registry.check(&doc);
     if problems.is_empty() {
@@ -202,7 +212,7 @@ fn check(file: &Path) -> anyhow::Result<ExitCode> {
 }
 
 fn show(file: &Path, tree_id: Option<&str>) -> anyhow::Result<ExitCode> {
-    let registry = Registry::with_builtins();
+    let registry = registry();
     let tree: Tree = registry.create_tree_from_file(file, tree_id)?;
     println!("{} ({} nodes)", tree.id(), tree.node_count());
     print!(
