@@ -125,7 +125,7 @@ pub struct CampaignSummary {
     pub success_rate: Option<f64>,
     /// Objects lifted that were not the target.
     pub wrong_objects_lifted: usize,
-    /// Every contact's single-hand belief.
+    /// Every pushed contact's single-hand belief.
     pub single_hand: Accuracy,
     /// Every verified contact's verification decision.
     pub verification: Accuracy,
@@ -231,6 +231,11 @@ impl CampaignSummary {
                 s.pushes_per_contact[n] += 1;
                 pushes_total += n;
                 contacts_total += 1;
+                // A contact never pushed (the mission ended or moved on
+                // first) has no single-hand decision to score.
+                if n == 0 {
+                    continue;
+                }
                 let Some(truth) = r
                     .ground_truth
                     .as_ref()
@@ -422,8 +427,14 @@ mod tests {
                         decision("mug", "heavy", 0.92),
                         Some(decision("mug", "light", 0.97)),
                     ),
+                    // Met, never pushed: not scored.
+                    contact(2, 0, decision("negative", "none", 0.0), None),
                 ],
-                vec![(0, name("bowl", "medium")), (1, name("mug", "light"))],
+                vec![
+                    (0, name("bowl", "medium")),
+                    (1, name("mug", "light")),
+                    (2, name("cup", "light")),
+                ],
                 100.0,
                 0.6,
             ),
@@ -471,8 +482,8 @@ mod tests {
         assert_eq!(s.corrections.verified, 2);
         assert_eq!(s.corrections.errors, [0, 1, 1]);
         assert_eq!(s.corrections.corrected, [0, 1, 1]);
-        assert_eq!(s.pushes_per_contact, vec![0, 1, 1, 0, 1]);
-        assert_eq!(s.mean_pushes_per_contact, Some(7.0 / 3.0));
+        assert_eq!(s.pushes_per_contact, vec![1, 1, 1, 0, 1]);
+        assert_eq!(s.mean_pushes_per_contact, Some(7.0 / 4.0));
         assert_eq!(s.time_to_retrieve_s.median, Some(150.0));
         assert_eq!(s.time_to_retrieve_s.p90, Some(200.0));
         assert_eq!(s.coverage_absent.n, 2);
