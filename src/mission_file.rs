@@ -225,6 +225,32 @@ fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
+/// `path` with `.` dropped and `dir/..` folded (no file system access), so
+/// reports and messages name `models/classifier`, not
+/// `configs/missions/../../models/classifier`.
+pub fn lexically_normal(path: &Path) -> PathBuf {
+    use std::path::Component;
+    let mut out = PathBuf::new();
+    for c in path.components() {
+        match c {
+            Component::CurDir => {}
+            Component::ParentDir => {
+                let last = out.components().next_back();
+                if matches!(last, Some(Component::Normal(_))) {
+                    out.pop();
+                } else if !matches!(last, Some(Component::RootDir)) {
+                    out.push("..");
+                }
+            }
+            other => out.push(other),
+        }
+    }
+    if out.as_os_str().is_empty() {
+        out.push(".");
+    }
+    out
+}
+
 /// Parses a weight class name.
 pub fn weight_from_name(name: &str) -> Option<WeightClass> {
     WeightClass::ALL.into_iter().find(|w| w.name() == name)
@@ -258,7 +284,7 @@ impl LoadedMission {
             if q.is_absolute() {
                 q.to_path_buf()
             } else {
-                base.join(q)
+                lexically_normal(&base.join(q))
             }
         };
         let or_default = |q: &Option<PathBuf>, default: &str| match q {
@@ -710,6 +736,23 @@ mod tests {
         assert!(format!("{e:#}").contains("unknown field `speed`"), "{e:#}");
         let m = parse(&format!("{TARGET}{RANDOM}[ros2]\ndomain_id = 7\n")).unwrap();
         assert_eq!(m.ros2.map(|r| r.domain_id), Some(Some(7)));
+    }
+
+    #[test]
+    fn relative_paths_fold() {
+        assert_eq!(
+            lexically_normal(Path::new("configs/missions/../../models/classifier")),
+            PathBuf::from("models/classifier")
+        );
+        assert_eq!(
+            lexically_normal(Path::new("./a/../../b")),
+            PathBuf::from("../b")
+        );
+        assert_eq!(
+            lexically_normal(Path::new("/x/../../y")),
+            PathBuf::from("/y")
+        );
+        assert_eq!(lexically_normal(Path::new("a/..")), PathBuf::from("."));
     }
 
     #[test]
