@@ -299,7 +299,12 @@ fn run_ros2(loaded: &LoadedMission, hooks: RunHooks<'_>) -> anyhow::Result<RunOu
     .map_err(|e| anyhow!("{}: {e}", loaded.path.display()))?;
     let wall_s = drive(&mut mission, hooks, |_| {})?;
     let report = mission.report(wall_s);
-    settle(&mut mission)?;
+    // The robot may be the reason the mission ended (stale sensors, a node
+    // that went away): the safe stop has been commanded, and the report is
+    // kept whether or not the hands can still be watched coming to rest.
+    if let Err(e) = settle(&mut mission) {
+        eprintln!("warning: the hands could not be watched coming to rest: {e:#}");
+    }
     Ok(RunOutput {
         report,
         map: mission.map_snapshot(),

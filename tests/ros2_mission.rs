@@ -130,9 +130,6 @@ fn handsight() -> Process {
 }
 
 #[test]
-#[ignore = "fails until `run --robot ros2` keeps the report when the robot is gone: \
-            settle() (src/run_command.rs) observes the dead robot after the stale-sensor \
-            abort, gets Stale and exits 2 without report.json"]
 fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
     let dir = temp_dir();
     let model = dir.join("model");
@@ -233,7 +230,8 @@ fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
 }
 
 #[test]
-#[ignore = "needs a trained classifier in models/classifier (none is committed yet, issue 7); \
+#[ignore = "needs a classifier that identifies the target: the committed models/classifier \
+            reaches 39.6 % object accuracy (issue 7); \
             about a minute of wall time: cargo test --test ros2_mission -- --ignored"]
 fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     let model = root().join("models/classifier");
