@@ -57,7 +57,8 @@ pub struct PushReport {
     pub hand: Hand,
     /// Push start position of the hand (world), m.
     pub start_m: [f64; 3],
-    /// The push direction (unit, world).
+    /// The contact normal `n` of eq. 3 (unit, world): from the contact
+    /// points towards the hand. The push moved the hand along `-n`.
     pub normal: [f64; 3],
     /// This push's decision.
     pub decision: LabelConfidence,
