@@ -373,8 +373,9 @@ pub fn summary_svg(report: &MissionReport, map: &MapSnapshot, truth: &[TrueObjec
     svg
 }
 
-/// Splits `text` into lines of at most about `width` characters at spaces.
-fn wrap(text: &str, width: usize) -> Vec<String> {
+/// Splits `text` into lines of at most about `width` characters at spaces
+/// (also the campaign plots' labels).
+pub(crate) fn wrap(text: &str, width: usize) -> Vec<String> {
     let mut lines = vec![String::new()];
     for word in text.split_whitespace() {
         let last = lines.last_mut().expect("never empty");

@@ -8,6 +8,7 @@ use std::path::Path;
 use anyhow::Context;
 
 use super::CampaignSummary;
+use crate::summary_svg::wrap;
 
 const WIDTH: f64 = 640.0;
 const HEIGHT: f64 = 400.0;
@@ -162,23 +163,6 @@ pub fn bar_chart(
     }
     let _ = writeln!(svg, "</svg>");
     svg
-}
-
-/// Splits `text` at spaces into lines of at most about `width` characters.
-fn wrap(text: &str, width: usize) -> Vec<String> {
-    let mut lines = vec![String::new()];
-    for word in text.split_whitespace() {
-        let last = lines.last_mut().expect("never empty");
-        if !last.is_empty() && last.len() + 1 + word.len() > width {
-            lines.push(word.to_string());
-        } else {
-            if !last.is_empty() {
-                last.push(' ');
-            }
-            last.push_str(word);
-        }
-    }
-    lines
 }
 
 fn format_value(v: f64) -> String {
