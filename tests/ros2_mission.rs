@@ -227,6 +227,8 @@ fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
     let path = &report["path_length_m"];
     assert!(path["left"].as_f64().unwrap() > 0.05, "{report:#}");
     assert!(path["right"].as_f64().unwrap() > 0.05, "{report:#}");
+    // Passed: the recording is tens of MB, and CI has little disk.
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]

@@ -3,7 +3,8 @@
 
 #![allow(dead_code)]
 
-use std::path::PathBuf;
+use std::ops::Deref;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 use handsight_behaviors::mission::MissionReport;
@@ -17,12 +18,40 @@ pub fn handsight(args: &[&str]) -> Output {
         .expect("run handsight")
 }
 
+/// A fresh directory for one test's outputs, removed when the test passes
+/// (a mission's recording is tens of MB, and CI machines have little disk)
+/// and kept, with its path printed, when the test fails.
+pub struct ScratchDir(PathBuf);
+
+impl Deref for ScratchDir {
+    type Target = Path;
+    fn deref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl AsRef<Path> for ScratchDir {
+    fn as_ref(&self) -> &Path {
+        &self.0
+    }
+}
+
+impl Drop for ScratchDir {
+    fn drop(&mut self) {
+        if std::thread::panicking() {
+            eprintln!("kept for inspection: {}", self.0.display());
+        } else {
+            let _ = std::fs::remove_dir_all(&self.0);
+        }
+    }
+}
+
 /// A fresh directory for one test's outputs.
-pub fn out_dir(test: &str) -> PathBuf {
+pub fn out_dir(test: &str) -> ScratchDir {
     let dir = std::env::temp_dir().join(format!("handsight-{test}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    ScratchDir(dir)
 }
 
 /// What one run left behind.
@@ -31,8 +60,8 @@ pub struct Run {
     pub code: Option<i32>,
     /// stderr, for messages.
     pub stderr: String,
-    /// The run directory.
-    pub dir: PathBuf,
+    /// The run directory (removed when the test passes).
+    pub dir: ScratchDir,
     /// `report.json`.
     pub report: MissionReport,
 }
