@@ -73,7 +73,9 @@ fn run_classifier(args: &EvalArgs) -> anyhow::Result<ExitCode> {
     }
     let model = LearnedClassifier::load(&args.model)
         .with_context(|| format!("loading the model in {}", args.model.display()))?;
-    let perception = PerceptionConfig::load(&args.perception)?;
+    let mut perception = PerceptionConfig::load(&args.perception)?;
+    // Windows are built the way the model was trained (its classifier.json).
+    perception.representation = model.representation().clone();
     let split = match args.split {
         SplitArg::Train => Split::Train,
         SplitArg::Validation => Split::Validation,

@@ -105,6 +105,25 @@ pub fn derive_seed(seed: u64, stream: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Refuses a model trained on another representation than the mission's
+/// perception config gives (its windows would be built differently).
+fn check_model_representation(
+    loaded: &LoadedMission,
+    model_dir: &std::path::Path,
+    classifier: &LearnedClassifier,
+) -> anyhow::Result<()> {
+    classifier
+        .check_representation(&loaded.spec.perception.representation)
+        .map_err(|e| {
+            anyhow!(
+                "{}: classifier.model = {}: {e} (configs.perception must match the model's \
+                 classifier.json)",
+                loaded.path.display(),
+                model_dir.display()
+            )
+        })
+}
+
 /// The classifier the mission file names, over the simulator.
 fn sim_classifier(
     loaded: &LoadedMission,
@@ -120,6 +139,7 @@ fn sim_classifier(
                     model_dir.display()
                 )
             })?;
+            check_model_representation(loaded, model_dir, &classifier)?;
             MissionClassifier::Learned {
                 classifier,
                 model: loaded.classifier.report_name(),
@@ -287,6 +307,7 @@ fn run_ros2(loaded: &LoadedMission, hooks: RunHooks<'_>) -> anyhow::Result<RunOu
             model_dir.display()
         )
     })?;
+    check_model_representation(loaded, model_dir, &classifier)?;
     let robot = Ros2Robot::connect(config).context("connecting to the ROS 2 robot")?;
     let mut mission = Mission::new(
         loaded.spec.clone(),

@@ -172,8 +172,9 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
         return Err(e).context("saving a checkpoint");
     }
     let train_s = train_started.elapsed().as_secs_f64();
-    outcome
-        .classifier
+    let mut classifier = outcome.classifier;
+    classifier.set_representation(perception.representation.clone());
+    classifier
         .save(&file.model_dir)
         .with_context(|| format!("saving the model to {}", file.model_dir.display()))?;
     let _ = std::fs::remove_dir_all(&checkpoint);
@@ -182,12 +183,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
     } else {
         &data.test
     };
-    let rep = report(
-        &outcome.classifier,
-        &test.examples,
-        &test.origins,
-        &file.ablation,
-    )?;
+    let rep = report(&classifier, &test.examples, &test.origins, &file.ablation)?;
     write_report(&file.model_dir, &rep, &object_names())?;
     let history = file.model_dir.join("training_history.json");
     std::fs::write(&history, serde_json::to_string_pretty(&outcome.epochs)?)

@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::{
     seeded_init, Batch, DualHeadNetwork, LearnedConfig, Logits, NormalisationStats,
-    ObjectClassifier, PerceptionError, Posterior, Window,
+    ObjectClassifier, PerceptionError, Posterior, RepresentationConfig, Window,
 };
 
 /// The weights file in a model directory.
@@ -31,6 +31,11 @@ pub type WindowLogits = (Vec<f32>, Vec<f32>);
 struct ArchitectureFile {
     format: String,
     architecture: LearnedConfig,
+    /// The representation the model was trained on (files written before
+    /// it was recorded hold the default, world-frame points, which is what
+    /// they were trained on).
+    #[serde(default)]
+    representation: RepresentationConfig,
 }
 
 /// The paper's dual-head classifier, ready to classify windows.
@@ -39,6 +44,7 @@ pub struct LearnedClassifier {
     varmap: VarMap,
     network: DualHeadNetwork,
     stats: NormalisationStats,
+    representation: RepresentationConfig,
     device: Device,
 }
 
@@ -67,6 +73,7 @@ impl LearnedClassifier {
             varmap,
             network,
             stats,
+            representation: RepresentationConfig::default(),
             device,
         })
     }
@@ -79,6 +86,34 @@ impl LearnedClassifier {
     /// The normalisation statistics.
     pub fn stats(&self) -> &NormalisationStats {
         &self.stats
+    }
+
+    /// The representation its windows must be built with (saved with the
+    /// model; the default for a new classifier).
+    pub fn representation(&self) -> &RepresentationConfig {
+        &self.representation
+    }
+
+    /// Records the representation the classifier is trained on.
+    pub fn set_representation(&mut self, representation: RepresentationConfig) {
+        self.representation = representation;
+    }
+
+    /// Checks that windows built with `used` are what the model was trained
+    /// on: a model trained on hand-relative points fed world-frame points
+    /// (or other gains) would classify without complaint and be wrong.
+    pub fn check_representation(&self, used: &RepresentationConfig) -> Result<(), PerceptionError> {
+        if *used == self.representation {
+            return Ok(());
+        }
+        Err(PerceptionError::BadInput {
+            what: "representation".into(),
+            reason: format!(
+                "the model was trained with [representation] {} but the configuration gives {}",
+                describe(&self.representation),
+                describe(used)
+            ),
+        })
     }
 
     /// The trainable variables.
@@ -121,6 +156,7 @@ impl LearnedClassifier {
         let arch = ArchitectureFile {
             format: MODEL_FORMAT.into(),
             architecture: self.config.clone(),
+            representation: self.representation.clone(),
         };
         let arch_path = dir.join(ARCHITECTURE_FILE);
         let text = serde_json::to_string_pretty(&arch).map_err(|e| PerceptionError::BadFile {
@@ -156,7 +192,14 @@ impl LearnedClassifier {
             });
         }
         let stats = NormalisationStats::load(&dir.join(NORMALISATION_FILE))?;
-        let classifier = Self::new(arch.architecture, stats, 0)?;
+        arch.representation
+            .validate()
+            .map_err(|e| PerceptionError::BadFile {
+                path: arch_path.display().to_string(),
+                reason: format!("representation: {e}"),
+            })?;
+        let mut classifier = Self::new(arch.architecture, stats, 0)?;
+        classifier.representation = arch.representation;
         classifier.load_weights(&dir.join(WEIGHTS_FILE))?;
         Ok(classifier)
     }
@@ -227,4 +270,16 @@ impl ObjectClassifier for LearnedClassifier {
             .map(|(o, w)| Posterior::from_logits(&o, &w))
             .collect()
     }
+}
+
+fn describe(r: &RepresentationConfig) -> String {
+    format!(
+        "max_distance_m = {}, force_full_scale_n = {}, proximity_gain_n = {}, force_gain = {}, \
+         points_relative_to_hand = {}",
+        r.max_distance_m,
+        r.force_full_scale_n,
+        r.proximity_gain_n,
+        r.force_gain,
+        r.points_relative_to_hand
+    )
 }

@@ -23,8 +23,13 @@ pub struct TrainingConfig {
     pub max_epochs: usize,
     /// Windows per optimiser step.
     pub batch_size: usize,
-    /// AdamW learning rate.
+    /// AdamW learning rate (the peak of a cosine schedule).
     pub learning_rate: f64,
+    /// With a cosine schedule, the rate the last epoch ends at (the rate
+    /// falls from `learning_rate` along half a cosine over `max_epochs`);
+    /// absent, the rate is constant.
+    #[serde(default)]
+    pub final_learning_rate: Option<f64>,
     /// AdamW decoupled weight decay.
     pub weight_decay: f64,
     /// Stop after this many epochs without a lower validation loss.
@@ -43,6 +48,7 @@ impl Default for TrainingConfig {
             max_epochs: 60,
             batch_size: 32,
             learning_rate: 1e-3,
+            final_learning_rate: None,
             weight_decay: 1e-2,
             patience_epochs: 8,
             object_loss_weight: 1.0,
@@ -76,6 +82,15 @@ impl TrainingConfig {
                 "(0, 1]",
             ));
         }
+        if let Some(lr) = self.final_learning_rate {
+            if !(lr > 0.0 && lr <= self.learning_rate) {
+                return Err(bad_config(
+                    "training.final_learning_rate",
+                    lr,
+                    "(0, training.learning_rate]",
+                ));
+            }
+        }
         if !(0.0..=1.0).contains(&self.weight_decay) {
             return Err(bad_config(
                 "training.weight_decay",
@@ -99,6 +114,23 @@ impl TrainingConfig {
             }
         }
         Ok(())
+    }
+
+    /// The learning rate of `epoch` (1-based): constant, or on the cosine
+    /// from `learning_rate` at epoch 1 to `final_learning_rate` at
+    /// `max_epochs`.
+    pub fn learning_rate_at(&self, epoch: usize) -> f64 {
+        match self.final_learning_rate {
+            None => self.learning_rate,
+            Some(end) if self.max_epochs > 1 => {
+                let progress =
+                    (epoch.clamp(1, self.max_epochs) - 1) as f64 / (self.max_epochs - 1) as f64;
+                end + 0.5
+                    * (self.learning_rate - end)
+                    * (1.0 + (std::f64::consts::PI * progress).cos())
+            }
+            Some(_) => self.learning_rate,
+        }
     }
 }
 
@@ -269,6 +301,7 @@ pub fn train_with_checkpoints(
     let mut best: Option<(f64, usize, Vec<Tensor>)> = None;
     let mut order: Vec<usize> = (0..train.len()).collect();
     for epoch in 1..=config.max_epochs {
+        optimiser.set_learning_rate(config.learning_rate_at(epoch));
         for i in (1..order.len()).rev() {
             order.swap(i, rng.random_range(0..=i));
         }
@@ -331,4 +364,34 @@ fn sorted_vars(classifier: &LearnedClassifier) -> Vec<Var> {
     let mut named: Vec<(&String, &Var)> = data.iter().collect();
     named.sort_by(|a, b| a.0.cmp(b.0));
     named.into_iter().map(|(_, v)| v.clone()).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_cosine_schedule_runs_from_the_peak_to_the_final_rate() {
+        let config = TrainingConfig {
+            max_epochs: 5,
+            learning_rate: 3e-3,
+            final_learning_rate: Some(1e-4),
+            ..TrainingConfig::default()
+        };
+        config.validate().unwrap();
+        let rates: Vec<f64> = (1..=5).map(|e| config.learning_rate_at(e)).collect();
+        assert_eq!(rates[0], 3e-3);
+        assert!((rates[4] - 1e-4).abs() < 1e-12, "{rates:?}");
+        // Halfway along the cosine: the mean of the two.
+        assert!((rates[2] - 0.5 * (3e-3 + 1e-4)).abs() < 1e-12, "{rates:?}");
+        assert!(rates.windows(2).all(|w| w[1] < w[0]), "{rates:?}");
+        let constant = TrainingConfig::default();
+        assert_eq!(constant.learning_rate_at(7), constant.learning_rate);
+        let bad = TrainingConfig {
+            final_learning_rate: Some(1.0),
+            ..TrainingConfig::default()
+        };
+        let e = bad.validate().unwrap_err().to_string();
+        assert!(e.contains("training.final_learning_rate"), "{e}");
+    }
 }

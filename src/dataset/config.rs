@@ -41,14 +41,23 @@ pub struct DatasetConfig {
     pub squeeze: bool,
     /// Speed of the sweep that meets the object, m/s.
     pub sweep_speed_m_per_s: f64,
-    /// Largest angle between the sweep direction and the palm normal, rad.
+    /// Largest angle between the sweep direction and the palm normal (or
+    /// the back-of-hand normal on a back sweep), rad.
     pub max_approach_angle_rad: f64,
+    /// Share of recordings whose sweep leads with the back of the hand
+    /// (towards the robot, -x), as the mission's return lanes do; the
+    /// others lead with the palm (+x). The hand keeps the mission's lane
+    /// orientation (palm forward) either way.
+    pub back_sweep_share: f64,
+    /// Time constant of the per-cell skin force baseline, s: the
+    /// recordings hold baseline-corrected skin forces, as the mission's
+    /// classifier sees them (`behaviors::mission::SkinBaseline`, the
+    /// mission runtime's default).
+    pub skin_baseline_tau_s: f64,
     /// Object centres are drawn in this table-plane box `[[x0, y0], [x1, y1]]`, m.
     pub object_area_m: [[f64; 2]; 2],
     /// Longest sweep before giving up on meeting the object, s.
     pub sweep_timeout_s: f64,
-    /// Time the hands hold the squeeze after both touch, s.
-    pub squeeze_hold_s: f64,
     /// Gap left between palm and object before the squeeze closes, m.
     pub squeeze_gap_m: f64,
 }
@@ -70,9 +79,11 @@ impl Default for DatasetConfig {
             squeeze: true,
             sweep_speed_m_per_s: 0.05,
             max_approach_angle_rad: 0.9,
+            back_sweep_share: 0.5,
+            skin_baseline_tau_s: handsight_behaviors::mission::RuntimeConfig::default()
+                .skin_baseline_tau_s,
             object_area_m: [[0.25, -0.12], [0.40, 0.12]],
             sweep_timeout_s: 6.0,
-            squeeze_hold_s: 1.5,
             squeeze_gap_m: 0.01,
         }
     }
@@ -142,8 +153,8 @@ impl DatasetConfig {
         let positive = [
             ("sweep_speed_m_per_s", self.sweep_speed_m_per_s, 0.25),
             ("sweep_timeout_s", self.sweep_timeout_s, 60.0),
-            ("squeeze_hold_s", self.squeeze_hold_s, 10.0),
             ("squeeze_gap_m", self.squeeze_gap_m, 0.05),
+            ("skin_baseline_tau_s", self.skin_baseline_tau_s, 3600.0),
         ];
         for (name, v, max) in positive {
             if !(v.is_finite() && v > 0.0 && v <= max) {
@@ -156,11 +167,18 @@ impl DatasetConfig {
                 self.max_approach_angle_rad
             );
         }
+        if !(0.0..=1.0).contains(&self.back_sweep_share) {
+            bail!(
+                "back_sweep_share is {}, allowed [0, 1]",
+                self.back_sweep_share
+            );
+        }
         let [[x0, y0], [x1, y1]] = self.object_area_m;
         let finite = [x0, y0, x1, y1].iter().all(|v| v.is_finite());
-        if !(finite && x0 <= x1 && y0 <= y1 && x0 >= 0.1 && x1 <= 0.5 && y0 >= -0.3 && y1 <= 0.3) {
+        if !(finite && x0 <= x1 && y0 <= y1 && x0 >= 0.1 && x1 <= 0.5 && y0 >= -0.32 && y1 <= 0.32)
+        {
             bail!(
-                "object_area_m is {:?}: needs [[x0, y0], [x1, y1]] with x0 <= x1 in [0.1, 0.5] m and y0 <= y1 in [-0.3, 0.3] m",
+                "object_area_m is {:?}: needs [[x0, y0], [x1, y1]] with x0 <= x1 in [0.1, 0.5] m and y0 <= y1 in [-0.32, 0.32] m (the simulated workspace less a hand's reach round the object)",
                 self.object_area_m
             );
         }

@@ -1,19 +1,24 @@
-//! One recording: a seeded scene driven the way the mission drives it. A
-//! hand sweeps at the sweep height until contact detection fires, pushes
-//! about 5 cm along the contact normal (planning `plan_push`, control
-//! `ForceLimitedPush`), re-pushes from new sides round the estimated object
-//! centre (`RepushPlanner`), and both hands squeeze the object
-//! (`synthesize_bimanual_grasp`, `GraspClosing`). A negative recording has
-//! no object: pushes into empty space, a push pressing the table and a
-//! squeeze of nothing. Every segment's frames are written to MCAP.
+//! One recording: a seeded scene driven the way the mission drives it, with
+//! the mission's own skills, so that the classifier trains on what the
+//! mission will show it. The hand keeps the mission's lane orientation
+//! (palm forward) and sweeps at the sweep height, palm or back of the hand
+//! leading, until contact detection fires; it pushes about 5 cm along the
+//! contact normal (planning `plan_push`, the mission's `PushSkill`),
+//! re-pushes from new sides round the estimated object centre
+//! (`RepushPlanner`), and both hands squeeze the object (the mission's
+//! `VerificationSqueeze`, placed from the simulator's truth). A negative
+//! recording has no object: pushes into empty space and a push pressing the
+//! table. The skin forces are corrected by the mission's per-cell baseline
+//! (`SkinBaseline`) before anything reads them, and recorded corrected.
+//! A segment's span is its skill's recorded trajectory (the frames the
+//! mission would classify); every segment's frames are written to MCAP.
 
 use std::path::Path;
 
 use anyhow::Context;
-use handsight_control::{ForceLimitedPush, GraspClosing, HandMeasurement};
-use handsight_perception::{
-    detect_contacts, skin_wrenches, ObjectCentreEstimator, NEGATIVE_OBJECT,
-};
+use handsight_behaviors::mission::{RuntimeConfig, SkinBaseline};
+use handsight_behaviors::skills::{PushSkill, SkillStatus, SkillsConfig, VerificationSqueeze};
+use handsight_perception::{detect_contacts, ObjectCentreEstimator, NEGATIVE_OBJECT};
 use handsight_planning::{
     estimate_object_centre, plan_push, HandShape, RepushOutcome, RepushPlanner,
 };
@@ -35,8 +40,6 @@ const PARKED_Z_M: f64 = 0.45;
 /// Frames with contact a segment needs to count as touching the object
 /// (fewer: the windows would be mostly empty space under an object label).
 const MIN_TOUCH_FRAMES: usize = 30;
-/// Frames the hand keeps still after a push ends.
-const SETTLE_FRAMES: usize = 20;
 
 /// What one recording produced.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -50,7 +53,13 @@ pub struct EpisodeSummary {
 
 struct Driver<'a> {
     robot: SimRobot,
+    /// The robot's raw observation.
+    raw: Observation,
+    /// `raw` with the skin baseline subtracted: what everything reads.
     obs: Observation,
+    baseline: SkinBaseline,
+    /// The mission runtime's default skill parameters.
+    skills: SkillsConfig,
     writer: RecordingWriter,
     configs: &'a Configs,
     recording: Option<PerHand<bool>>,
@@ -84,24 +93,13 @@ impl<'a> Driver<'a> {
         self.obs.hands[hand].pose.position_m
     }
 
-    fn measurement(&self, hand: Hand) -> anyhow::Result<HandMeasurement> {
-        let obs = self.hand(hand);
-        let skin = skin_wrenches(obs, &self.configs.perception.representation)?;
-        Ok(HandMeasurement {
-            dt_s: DT_S,
-            wrist_wrench: Some(obs.wrist_wrench),
-            skin_wrench: Some(skin.force),
-            world_from_hand: obs.pose.orientation,
-        })
-    }
-
     fn step(&mut self, command: PerHand<HandCommand>) -> anyhow::Result<()> {
         self.robot.command(&Command {
             hands: command,
             gripper_width_m: None,
         })?;
         self.robot.step(DT_S)?;
-        self.robot.observe_into(&mut self.obs)?;
+        self.observe()?;
         if let Some(active) = self.recording {
             // Labelling uses the simulator's truth: did each active hand
             // really touch the object this frame?
@@ -138,15 +136,33 @@ impl<'a> Driver<'a> {
         Ok(encountered)
     }
 
-    fn begin(&mut self, hands: PerHand<bool>) {
-        self.recording = Some(hands);
-        self.segment_start_s = self.obs.time_s + DT_S;
-        self.first_touch_s = None;
-        self.touch_frames = 0;
+    /// Reads the robot and corrects the skin as the mission does.
+    fn observe(&mut self) -> anyhow::Result<()> {
+        self.robot.observe_into(&mut self.raw)?;
+        self.baseline.correct(&self.raw, DT_S, &mut self.obs);
+        Ok(())
     }
 
-    /// Ends the segment; it is kept only if `keep`.
-    fn end(&mut self, kind: SegmentKind, keep: bool) {
+    /// Starts recording `hands`, from the current frame on (a skill
+    /// records the frame it is stepped with).
+    fn begin(&mut self, hands: PerHand<bool>) -> anyhow::Result<()> {
+        self.recording = Some(hands);
+        self.segment_start_s = self.obs.time_s;
+        self.first_touch_s = None;
+        self.touch_frames = 0;
+        for hand in Hand::BOTH {
+            if hands[hand] {
+                self.writer
+                    .write_hand(self.obs.time_s, hand, &self.obs.hands[hand])?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Ends the segment, spanning `span_s` (first and last frame, s; the
+    /// skill's trajectory), or nothing when the skill recorded no frame.
+    /// It is kept only if `keep`.
+    fn end(&mut self, kind: SegmentKind, keep: bool, span_s: Option<(f64, f64)>) {
         let Some(active) = self.recording.take() else {
             return;
         };
@@ -161,17 +177,13 @@ impl<'a> Driver<'a> {
             .filter(|h| active[**h])
             .map(|h| h.name().to_string())
             .collect();
-        let mut start_s = self.segment_start_s;
-        if kind == SegmentKind::Squeeze {
-            // The squeeze's windows start a second before the first touch,
-            // not at the start of a long, empty approach.
-            if let Some(t) = self.first_touch_s {
-                start_s = start_s.max(t - 1.0);
-            }
-        }
+        let Some((start_s, end_s)) = span_s else {
+            self.dropped += 1;
+            return;
+        };
         self.segments.push(Segment {
-            start_ns: segment_time_ns(start_s),
-            end_ns: segment_time_ns(self.obs.time_s),
+            start_ns: segment_time_ns(start_s.max(self.segment_start_s)),
+            end_ns: segment_time_ns(end_s),
             hands,
             kind,
             object_class: self.category.object_class,
@@ -224,8 +236,9 @@ impl<'a> Driver<'a> {
         Ok(false)
     }
 
-    /// A force-limited push of `distance_m` along `direction`, recorded as
-    /// one segment of `kind`; returns whether the hand touched anything.
+    /// The mission's push of `distance_m` along `direction`, recorded as
+    /// one segment of `kind` (the push phase's frames, as the mission
+    /// classifies them); returns whether the hand touched anything.
     fn push(
         &mut self,
         hand: Hand,
@@ -236,70 +249,67 @@ impl<'a> Driver<'a> {
     ) -> anyhow::Result<bool> {
         let mut config = self.configs.control.push.clone();
         config.push_distance_m = distance_m;
-        let mut push = ForceLimitedPush::new(config.clone(), direction)?;
-        let limit = ((distance_m / config.push_speed_m_per_s) * 2.0 / DT_S).ceil() as usize + 50;
+        let mut push = PushSkill::new(hand, direction, &config, &self.skills)?;
+        // The skill times itself out; this only bounds the loop.
+        let limit = (120.0 / DT_S) as usize;
         let mut touched = false;
-        let mut settle = 0;
-        self.begin(PerHand::from_fn(|h| h == hand));
+        self.begin(PerHand::from_fn(|h| h == hand))?;
         for _ in 0..limit {
-            let step = push.step(&self.measurement(hand)?)?;
+            let c = push.step(&self.obs, DT_S, &self.configs.perception.representation)?;
+            if *push.status() != SkillStatus::Running {
+                break;
+            }
             let mut command = Self::hold_all();
-            command[hand] = HandCommand::Twist(step.twist);
+            command[hand] = c;
             self.step(command)?;
             touched |= self.observe_contacts(hand)?;
-            if step.done {
-                settle += 1;
-                if settle >= SETTLE_FRAMES {
-                    break;
-                }
-            }
         }
+        let t = push.trajectory();
+        let span = (!t.frames().is_empty()).then(|| (t.start_time_s(), t.end_time_s()));
         self.end(
             kind,
             (self.touch_frames >= MIN_TOUCH_FRAMES) == expect_contact,
+            span,
         );
         Ok(touched)
     }
 
-    /// Both hands close along their palm normals until each feels the
-    /// contact threshold, then hold; one bimanual segment.
+    /// The mission's verification squeeze: both hands follow `paths`
+    /// (robot poses), close along `directions` until both regulate their
+    /// contact force, and record for the skill's recording time; one
+    /// bimanual segment of those frames. A squeeze that fails (a hand
+    /// found nothing) is dropped.
     fn squeeze(
         &mut self,
-        normals: PerHand<Vector3<f64>>,
-        kind: SegmentKind,
-        expect_contact: bool,
+        paths: PerHand<Vec<EePose>>,
+        directions: PerHand<Vector3<f64>>,
     ) -> anyhow::Result<()> {
-        let config = self.configs.control.grasp_closing.clone();
-        let mut closing = PerHand::new(
-            GraspClosing::new(config.clone(), normals.left)?,
-            GraspClosing::new(config.clone(), normals.right)?,
-        );
-        // Up to 5 cm more than the planned gap: the grasp is planned from a
-        // one-sided contact cloud.
-        let approach_s =
-            (self.configs.dataset.squeeze_gap_m + 0.05) / config.approach_speed_m_per_s;
-        let hold_frames = (self.configs.dataset.squeeze_hold_s / DT_S).ceil() as usize;
-        let mut limit = ((approach_s + 1.0) / DT_S).ceil() as usize;
-        self.begin(PerHand::new(true, true));
-        let mut holding = false;
-        while limit > 0 {
-            limit -= 1;
-            let mut command = Self::hold_all();
-            for hand in Hand::BOTH {
-                let m = self.measurement(hand)?;
-                command[hand] = HandCommand::Twist(closing[hand].step(&m)?.twist);
+        let start = PerHand::from_fn(|h| self.obs.hands[h].pose);
+        let paths = paths.map(|_, p| p.iter().map(EePose::to_isometry).collect());
+        let mut squeeze = VerificationSqueeze::new(
+            paths,
+            directions,
+            &self.configs.control.grasp_closing,
+            &self.skills,
+            start,
+        )?;
+        let limit = (120.0 / DT_S) as usize;
+        self.begin(PerHand::new(true, true))?;
+        for _ in 0..limit {
+            let command = squeeze.step(&self.obs, DT_S, &self.configs.perception.representation)?;
+            if *squeeze.status() != SkillStatus::Running {
+                break;
             }
             self.step(command)?;
             for hand in Hand::BOTH {
                 self.observe_contacts(hand)?;
             }
-            if self.first_touch_s.is_some() && !holding {
-                holding = true;
-                limit = hold_frames;
-            }
         }
+        let ok = *squeeze.status() == SkillStatus::Succeeded;
+        let t = squeeze.trajectory();
+        let span = (!t.frames().is_empty()).then(|| (t.start_time_s(), t.end_time_s()));
         let both = self.touch_frames >= MIN_TOUCH_FRAMES;
-        self.end(kind, both == expect_contact);
+        self.end(SegmentKind::Squeeze, ok && both, span);
         Ok(())
     }
 }
@@ -333,7 +343,10 @@ pub fn run_episode(
     let robot = SimRobot::new(sim, &scene).with_context(|| format!("seed {}", scenario.seed))?;
     let writer = RecordingWriter::create(path)?;
     let mut d = Driver {
+        raw: Observation::new(0.0, PerHand::default()),
         obs: Observation::new(0.0, PerHand::default()),
+        baseline: SkinBaseline::new(configs.dataset.skin_baseline_tau_s),
+        skills: RuntimeConfig::default().skills,
         robot,
         writer,
         configs,
@@ -347,7 +360,7 @@ pub fn run_episode(
         first_touch_s: None,
         touch_frames: 0,
     };
-    d.robot.observe_into(&mut d.obs)?;
+    d.observe()?;
     // Let the object settle on the table.
     for _ in 0..20 {
         d.step(Driver::hold_all())?;
@@ -484,28 +497,23 @@ fn bimanual_squeeze(d: &mut Driver<'_>, scenario: &Scenario) -> anyhow::Result<(
         let p = Vector3::new(centre.x, centre.y + s * (edge + half_thickness + gap), z);
         (pose_at(p, sim_orientation(&rot)), normal)
     });
-    let lift = PerHand::from_fn(|h| {
+    // Up, over the object's side, down to the gap: the skill's approach.
+    let paths = PerHand::from_fn(|h| {
         let p = d.position(h);
-        Some(pose_at(
-            Vector3::new(p.x, p.y, high_z.max(p.z)),
-            d.hand(h).pose.orientation,
-        ))
-    });
-    d.move_to(lift, 4.0)?;
-    let over = PerHand::from_fn(|h| {
         let t = targets[h].0;
-        Some(pose_at(
-            Vector3::new(t.position_m.x, t.position_m.y, high_z),
-            t.orientation,
-        ))
+        vec![
+            pose_at(
+                Vector3::new(p.x, p.y, high_z.max(p.z)),
+                d.hand(h).pose.orientation,
+            ),
+            pose_at(
+                Vector3::new(t.position_m.x, t.position_m.y, high_z),
+                t.orientation,
+            ),
+            t,
+        ]
     });
-    d.move_to(over, 6.0)?;
-    d.move_to(PerHand::from_fn(|h| Some(targets[h].0)), 4.0)?;
-    d.squeeze(
-        PerHand::from_fn(|h| targets[h].1),
-        SegmentKind::Squeeze,
-        true,
-    )
+    d.squeeze(paths, PerHand::from_fn(|h| targets[h].1))
 }
 
 fn negative_episode(d: &mut Driver<'_>, scenario: &Scenario) -> anyhow::Result<()> {
@@ -539,44 +547,7 @@ fn negative_episode(d: &mut Driver<'_>, scenario: &Scenario) -> anyhow::Result<(
     // A push that presses the table: down and forward.
     let down = (u + Vector3::new(0.0, 0.0, -0.5)).normalize();
     d.push(hand, down, distance, SegmentKind::Negative, false)?;
-    if d.configs.dataset.squeeze {
-        // A squeeze of nothing: the hands close on empty space.
-        let centre = d.position(hand);
-        let half_width: f64 = rng.random_range(0.05..0.09);
-        let z = sweep_z(d.configs) + 0.03;
-        let yaw = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 0.0);
-        let targets = PerHand::from_fn(|h| {
-            let s = if h == Hand::Left { 1.0 } else { -1.0 };
-            let normal = Vector3::new(0.0, -s, 0.0);
-            let rot = UnitQuaternion::from_axis_angle(
-                &Vector3::z_axis(),
-                -s * std::f64::consts::FRAC_PI_2,
-            ) * yaw;
-            let p = Vector3::new(centre.x, centre.y + s * half_width, z);
-            (pose_at(p, sim_orientation(&rot)), normal)
-        });
-        let lift = PerHand::from_fn(|h| {
-            let p = d.position(h);
-            Some(pose_at(
-                Vector3::new(p.x, p.y, 0.3_f64.max(p.z)),
-                d.hand(h).pose.orientation,
-            ))
-        });
-        d.move_to(lift, 4.0)?;
-        let over = PerHand::from_fn(|h| {
-            let t = targets[h].0;
-            Some(pose_at(
-                Vector3::new(t.position_m.x, t.position_m.y, 0.3),
-                t.orientation,
-            ))
-        });
-        d.move_to(over, 6.0)?;
-        d.move_to(PerHand::from_fn(|h| Some(targets[h].0)), 4.0)?;
-        d.squeeze(
-            PerHand::from_fn(|h| targets[h].1),
-            SegmentKind::Negative,
-            false,
-        )?;
-    }
+    // No squeeze of nothing: the mission's squeeze fails without a frame
+    // when a hand closes on empty space, so it never classifies one.
     Ok(())
 }

@@ -9,7 +9,7 @@ use anyhow::{bail, Context};
 use handsight_control::ControlConfig;
 use handsight_perception::{PerceptionConfig, WeightClass, NEGATIVE_OBJECT};
 use handsight_planning::PlanningConfig;
-use handsight_robot::Hand;
+use handsight_robot::{Hand, SkinLayout};
 use handsight_sim::{Catalogue, Placement, SimConfig, WeightClass as SimWeight};
 use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
@@ -165,7 +165,11 @@ impl Scenario {
         } else {
             0.0
         };
-        let sweep_direction = Vector3::new(phi.cos(), phi.sin(), 0.0);
+        // A back sweep meets the object with the back of the hand, moving
+        // towards the robot as on the mission's return lanes.
+        let back_sweep = rng.random_bool(d.back_sweep_share);
+        let heading = if back_sweep { PI + phi } else { phi };
+        let sweep_direction = Vector3::new(heading.cos(), heading.sin(), 0.0);
         let placement = match category.sim_weight {
             None => None,
             Some(w) => {
@@ -192,7 +196,13 @@ impl Scenario {
             0.5 * ((a1 - a0).powi(2) + (b1 - b0).powi(2)).sqrt()
         });
         let back = radius + 0.045 + rng.random_range(0.0..0.03);
-        let start = Vector3::new(x, y, 0.0) - sweep_direction * back;
+        // A lane passes the object anywhere across the hand's width, as
+        // the mission's lanes do: the contact normal varies with where the
+        // hand meets it.
+        let reach = 0.8 * (radius.min(0.06) + SkinLayout::tomm_hand().hand_half_extents_m.y);
+        let across = Vector3::new(-sweep_direction.y, sweep_direction.x, 0.0);
+        let offset = rng.random_range(-reach..=reach);
+        let start = Vector3::new(x, y, 0.0) - sweep_direction * back + across * offset;
         Ok(Self {
             seed,
             split,

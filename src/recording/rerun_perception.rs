@@ -141,6 +141,9 @@ pub fn rerun_beliefs<R: Read>(
     classifier: &mut LearnedClassifier,
     correct: &mut dyn FnMut(Observation) -> Observation,
 ) -> anyhow::Result<RerunReport> {
+    classifier
+        .check_representation(&metadata.perception.representation)
+        .context("the recorded mission's perception config against the model")?;
     let mut assembler = ObservationAssembler::new();
     let mut frames: VecDeque<Observation> = VecDeque::new();
     let mut pending_object: Option<(ClassifierBelief, u64)> = None;
