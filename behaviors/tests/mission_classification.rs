@@ -1,6 +1,7 @@
 //! The classification flow with the calibrated classifier: a low-confidence
 //! push leads to re-pushes, never more than three per contact (and the
-//! fused evidence policy becomes confident sooner); a confident
+//! fused evidence policy becomes confident sooner; the end-of-search
+//! revisit verifies the unsure target the paper's rule leaves); a confident
 //! single-hand error is caught by the bimanual verification.
 
 mod mission_common;
@@ -23,12 +24,19 @@ fn unsure(seed: u64) -> MissionClassifier<SimRobot> {
 }
 
 fn run(policy: FusionRule, seed: u64) -> Mission<SimRobot> {
+    run_with_revisits(policy, seed, 0)
+}
+
+/// `max_revisits` 0 is paper 003's flow, which ends `not_found` once the
+/// search is over.
+fn run_with_revisits(policy: FusionRule, seed: u64, max_revisits: u32) -> Mission<SimRobot> {
     let config = sim_config(seed);
     let scene = scene(LONE_CAN, &config);
     let robot = SimRobot::new(config, &scene).unwrap();
     let mut spec = spec("tomato_soup_can", WeightClass::Light, seed);
     spec.evidence_policy = policy;
     spec.limits.time_limit_s = 200.0;
+    spec.runtime.max_revisits = max_revisits;
     let mut m = Mission::new(spec, robot, unsure(seed)).unwrap();
     run_to_end(&mut m);
     m
@@ -50,6 +58,29 @@ fn low_confidence_pushes_lead_to_re_pushes_never_more_than_three_per_contact() {
     // nothing is taken for the target.
     assert!(report.contacts.iter().all(|c| !c.taken_as_target));
     assert_ne!(report.outcome, MissionOutcome::Retrieved);
+}
+
+#[test]
+fn the_end_of_search_revisit_verifies_an_unsure_target_and_retrieves_it() {
+    // The same unsure pushes: the paper's rule never takes the can, but
+    // its evidence gives the target the most probability, so once the
+    // search is over the revisit verifies it with both hands.
+    let m = run_with_revisits(FusionRule::MaxConfidence, 41, 2);
+    let report = m.report(0.0);
+    eprintln!("revisit: {:?}: {}", report.outcome, report.reason);
+    for n in m.notes() {
+        eprintln!("note: {n}");
+    }
+    assert_eq!(
+        report.outcome,
+        MissionOutcome::Retrieved,
+        "{}",
+        report.reason
+    );
+    assert!(m.notes().iter().any(|n| n.contains("revisiting contact")));
+    let id = report.identified.as_ref().unwrap();
+    assert!(id.verification.is_some());
+    assert!(report.contacts.iter().all(|c| c.pushes.len() <= 4));
 }
 
 #[test]

@@ -113,7 +113,12 @@ fn each_safety_limit_aborts_with_a_reason_naming_it() {
     let cases: [(&str, Edit); 3] = [
         (
             "limits.max_skin_cell_force_n",
-            Box::new(|s| s.limits.max_skin_cell_force_n = 0.15),
+            Box::new(|s| {
+                // The skills' guard stays below the limit (a config error
+                // otherwise); the sweep's first touch still crosses both.
+                s.limits.max_skin_cell_force_n = 0.15;
+                s.runtime.skills.guard_skin_cell_force_n = 0.1;
+            }),
         ),
         (
             "workspace box",
@@ -131,6 +136,10 @@ fn each_safety_limit_aborts_with_a_reason_naming_it() {
         eprintln!("{name}: {outcome:?} after {:.2} s: {reason}", m.elapsed_s());
         assert_eq!(outcome, MissionOutcome::Aborted, "{name}: {reason}");
         assert!(reason.contains(name), "{name}: {reason}");
+        if name != "limits.time_limit_s" {
+            // Which skill crossed it: "..., while left hand sweeping, ...".
+            assert!(reason.contains(", while "), "{name}: {reason}");
+        }
         let c = m.cycle().command;
         assert_eq!(c, handsight_behaviors::skills::safe_stop(), "{name}");
     }
@@ -153,9 +162,22 @@ fn a_bad_tree_or_config_is_an_error_naming_it() {
     assert!(e.contains("no_such_tree.xml"), "{e}");
     let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
     s.runtime.skills.sweep_speed_m_per_s = -1.0;
+    let e = Mission::new(
+        s,
+        SimRobot::new(config.clone(), &scene).unwrap(),
+        perfect(1),
+    )
+    .err()
+    .unwrap()
+    .to_string();
+    assert!(e.contains("runtime.skills.sweep_speed_m_per_s"), "{e}");
+    // A skill guard at or above its safety limit would leave the safety
+    // layer to stop every hard press.
+    let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
+    s.runtime.skills.guard_skin_cell_force_n = s.limits.max_skin_cell_force_n;
     let e = Mission::new(s, SimRobot::new(config, &scene).unwrap(), perfect(1))
         .err()
         .unwrap()
         .to_string();
-    assert!(e.contains("runtime.skills.sweep_speed_m_per_s"), "{e}");
+    assert!(e.contains("runtime.skills.guard_skin_cell_force_n"), "{e}");
 }

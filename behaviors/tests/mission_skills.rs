@@ -56,10 +56,13 @@ fn drive(
 /// Pushes a can of `weight` 5 cm along +x with the left hand; returns the
 /// finished skill and how far the can moved.
 fn push_can(weight: &str) -> (PushSkill, f64) {
+    push_can_with(weight, SkillsConfig::default())
+}
+
+fn push_can_with(weight: &str, skills: SkillsConfig) -> (PushSkill, f64) {
     let config = SimConfig::with_seed(11);
     let scene = can_scene(&config, weight);
     let mut robot = SimRobot::new(config, &scene).unwrap();
-    let skills = SkillsConfig::default();
     let control = ControlConfig::default();
     let repr = RepresentationConfig::default();
     // To 5 mm short of the can's face, palm forward (planner yaw 0).
@@ -92,6 +95,9 @@ fn push_can(weight: &str) -> (PushSkill, f64) {
         push.peak_contact_force_n(),
         push.blocked()
     );
+    if push.guard().is_some() {
+        return (push, moved);
+    }
     let windows = WindowingConfig::default().count(frames);
     assert!(windows >= 2, "{frames} frames give {windows} windows");
     let mask = push.trajectory().hand_mask();
@@ -117,6 +123,82 @@ fn a_heavy_can_holds_the_force_limited_push_back_and_the_push_still_ends() {
     assert!(push.blocked());
     assert!(moved.abs() < 0.01, "can moved {moved} m");
     assert!(push.peak_contact_force_n() > 1.0);
+}
+
+#[test]
+fn a_push_stops_pressing_at_the_skills_cell_guard_below_the_safety_limit() {
+    // A guard below what the push's contact needs (the can is pushed at a
+    // few newtons on a cell): the push ends there, cut short, and backs off.
+    let skills = SkillsConfig {
+        guard_skin_cell_force_n: 0.15,
+        ..SkillsConfig::default()
+    };
+    let (push, moved) = push_can_with("light", skills);
+    assert_eq!(push.status(), &SkillStatus::Succeeded);
+    assert!(push.blocked(), "the push was not cut short");
+    let why = push.guard().unwrap_or_default();
+    assert!(why.contains("guard_skin_cell_force_n"), "{why}");
+    assert!(moved < 0.02, "can moved {moved} m");
+}
+
+#[test]
+fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on() {
+    let config = SimConfig::with_seed(13);
+    let scene = Scene {
+        placements: vec![Placement {
+            name: "test_box".into(),
+            weight: WeightClass::Heavy,
+            mass_kg: 2.0,
+            shape: ObjectShape::Box {
+                size_m: [0.08, 0.08, 0.1],
+            },
+            friction: 0.8,
+            position_m: [0.3, 0.0],
+            yaw_rad: 0.0,
+        }],
+    };
+    let mut robot = SimRobot::new(config, &scene).unwrap();
+    let skills = SkillsConfig::default();
+    let control = ControlConfig::default();
+    let repr = RepresentationConfig::default();
+    let left_q = robot_orientation(&yaw(-std::f64::consts::FRAC_PI_2));
+    let right_q = robot_orientation(&yaw(std::f64::consts::FRAC_PI_2));
+    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
+    let obs = robot.observe().unwrap();
+    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
+    // The left hand's way runs through the box (a grasp planned from a
+    // cloud that put the box elsewhere), then back to its pre-touch pose.
+    let paths = PerHand::new(
+        vec![at(0.15, left_q), at(-0.15, left_q), at(0.09, left_q)],
+        vec![at(-0.15, right_q), at(-0.09, right_q)],
+    );
+    let mut squeeze = VerificationSqueeze::new(
+        paths,
+        PerHand::new(-Vector3::y(), Vector3::y()),
+        &control.grasp_closing,
+        &skills,
+        start,
+    )
+    .unwrap();
+    let mut peak_n: f64 = 0.0;
+    let used = drive(&mut robot, 30.0, |obs| {
+        peak_n = peak_n.max(handsight_behaviors::skills::max_cell_force_n(
+            &obs.hands.left,
+        ));
+        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
+        (!squeeze.status().is_finished()).then_some(Command {
+            hands: cmd,
+            gripper_width_m: None,
+        })
+    });
+    let status = squeeze.status().clone();
+    eprintln!("squeeze through a box: {status:?} after {used:.2} s, peak cell {peak_n:.2} N");
+    let SkillStatus::Failed(why) = status else {
+        panic!("the squeeze did not stop: {status:?}");
+    };
+    assert!(why.contains("touched something"), "{why}");
+    let limit = handsight_behaviors::mission::SafetyLimits::default().max_skin_cell_force_n;
+    assert!(peak_n < limit / 2.0, "peak {peak_n} N");
 }
 
 #[test]

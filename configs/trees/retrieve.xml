@@ -14,10 +14,21 @@
     exploring), then both hands verify it; if still the target: force
     allocation, admittance grasp with the weight-informed grip force, lift
     10 cm, hold 2 s: retrieved.
-  - If verification rejects it (or the grasp fails), it is marked and both
-    arms resume (the outer retry starts a new attempt).
+  - If verification rejects it, it is marked and both arms resume (the
+    outer retry starts a new attempt). If verification ended before
+    classifying it (no feasible grasp, a hand touched something on the
+    way) or the grasp failed after it named the target, it stays
+    undecided (IsUndecided, at most runtime.max_verification_attempts
+    verifications): not marked, so a sweep that meets it again takes it
+    up.
+  - A sweep that meets a known object again (recognised by its estimated
+    centre) does not push it again: a decided one is marked where it
+    stands and lifted over; an undecided one is taken up (ExploreLane).
   - When neither arm can sweep any more (every reachable voxel explored):
-    not_found.
+    handsight's extension to the paper's flow first revisits up to
+    runtime.max_revisits (2) contacts whose evidence gave the target the
+    most probability (PickRevisit) and verifies each with both hands; only
+    a verification naming the target leads to the grasp. Then not_found.
 
   Blackboard entries the runtime sets: evidence_policy (max_confidence |
   fused), confidence_threshold (tau_cls), max_repushes.
@@ -28,7 +39,16 @@
       <Fallback name="finished_or_attempt">
         <Sequence name="not_found">
           <SearchComplete name="every_reachable_voxel_explored"/>
-          <EndMission name="end_not_found" outcome="not_found"/>
+          <IfThenElse name="revisit_or_end">
+            <PickRevisit name="likeliest_target_left" contact="{candidate}"/>
+            <Sequence name="verify_grasp_lift_revisited">
+              <VerifyBimanual name="bimanual_verification_again" contact="{candidate}"/>
+              <AllocateGraspForce name="force_allocation_revisited" contact="{candidate}" grip_force_left_n="{grip_force_left_n}" grip_force_right_n="{grip_force_right_n}"/>
+              <GraspLiftHold name="grasp_lift_10cm_hold_2s_revisited" contact="{candidate}"/>
+              <EndMission name="end_retrieved_on_revisit" outcome="retrieved"/>
+            </Sequence>
+            <EndMission name="end_not_found" outcome="not_found"/>
+          </IfThenElse>
         </Sequence>
         <Sequence name="attempt">
           <Parallel name="bimanual_exploration" success_count="1" failure_count="1">
@@ -44,7 +64,10 @@
               <EndMission name="end_retrieved" outcome="retrieved"/>
             </Sequence>
             <ForceFailure name="search_on">
-              <MarkNonTarget name="mark_rejected" contact="{candidate}"/>
+              <Fallback name="later_or_mark">
+                <IsUndecided name="verification_or_grasp_failed_tries_left" contact="{candidate}"/>
+                <MarkNonTarget name="mark_rejected" contact="{candidate}"/>
+              </Fallback>
             </ForceFailure>
           </Fallback>
         </Sequence>
@@ -107,9 +130,15 @@
       <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
       <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of every window posterior, uniform prior)</input_port>
     </Condition>
+    <Condition ID="IsUndecided">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+    </Condition>
     <Action ID="MarkNonTarget">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
       <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of every window posterior, uniform prior)</input_port>
+    </Action>
+    <Action ID="PickRevisit">
+      <output_port name="contact" type="int">the contact to revisit (the likeliest target)</output_port>
     </Action>
     <Action ID="PushClassify">
       <input_port name="hand" type="std::string">which arm: left | right</input_port>

@@ -67,9 +67,21 @@ pub struct ContactState {
     pub verification: Option<PushRecord>,
     /// Whether the single-hand stage took it for the target.
     pub taken_as_target: bool,
-    /// Its label in the voxel map once marked.
+    /// Its label in the voxel map once marked (the newest of `marks`).
     pub map_object: Option<ObjectId>,
+    /// Every map object marked for it and still standing.
+    pub marks: Vec<ObjectId>,
+    /// The contact points of the latest encounter (the first, or a sweep
+    /// meeting the object again): the next first push is planned from them.
+    pub encounter_m: Vec<Point3<f64>>,
+    /// How often the bimanual verification was started on it.
+    pub verification_attempts: u32,
+    /// Whether the end-of-search revisit has already taken it up.
+    pub revisited: bool,
 }
+
+/// Contact points a centre estimate is made from (the newest).
+pub const CENTRE_POINTS: usize = 200;
 
 /// Contact points kept per contact (the newest; older ones are dropped).
 pub const MAX_CONTACT_POINTS: usize = 4000;
@@ -80,6 +92,7 @@ impl ContactState {
         Self {
             id,
             hand,
+            encounter_m: points_m.clone(),
             points_m,
             approach_direction: None,
             first_push: None,
@@ -88,7 +101,70 @@ impl ContactState {
             verification: None,
             taken_as_target: false,
             map_object: None,
+            marks: Vec::new(),
+            verification_attempts: 0,
+            revisited: false,
         }
+    }
+
+    /// Where the object's centre is estimated to be now (world, m): the
+    /// mean of the last `recent` contact points, moved
+    /// `assumed_object_radius_m` into the object along the last push (one
+    /// hand feels one side), or their plain mean once the verification
+    /// squeeze touched both sides; clamped into the map's `[min, max]` in
+    /// the table plane (an object never stands off the table).
+    pub fn centre_estimate_m(
+        &self,
+        push: &handsight_planning::PushConfig,
+        bounds_xy_m: [[f64; 2]; 2],
+    ) -> Option<Point3<f64>> {
+        let k = self.points_m.len().min(CENTRE_POINTS);
+        let recent = &self.points_m[self.points_m.len() - k..];
+        let mean = self.recent_mean_m(CENTRE_POINTS)?;
+        let mut c = match (&self.verification, self.pushes.last()) {
+            (None, Some(last)) if last.direction.norm() > 1e-9 => {
+                let normal = nalgebra::Unit::new_normalize(-last.direction);
+                handsight_planning::estimate_object_centre(recent, &normal, push).unwrap_or(mean)
+            }
+            _ => mean,
+        };
+        let [lo, hi] = bounds_xy_m;
+        c.x = c.x.clamp(lo[0], hi[0]);
+        c.y = c.y.clamp(lo[1], hi[1]);
+        Some(c)
+    }
+
+    /// The probability the single-hand pushes (and the verification, if it
+    /// ran) give `target` (object and weight): the product of every push's
+    /// voted posterior and the verification's, normalised over the
+    /// classes, object times weight. 0 before the first push.
+    pub fn target_probability(&self, target: &Label) -> f64 {
+        let records: Vec<&PushRecord> =
+            self.pushes.iter().chain(self.verification.iter()).collect();
+        if records.is_empty() {
+            return 0.0;
+        }
+        let product = |pick: &dyn Fn(&Posterior) -> Vec<f64>| -> Vec<f64> {
+            let mut acc: Option<Vec<f64>> = None;
+            for r in &records {
+                let p = pick(&belief_posterior(r));
+                acc = Some(match acc {
+                    None => p,
+                    Some(a) => a.iter().zip(&p).map(|(x, y)| x * y.max(1e-6)).collect(),
+                });
+                if let Some(a) = acc.as_mut() {
+                    let sum: f64 = a.iter().sum();
+                    if sum > 0.0 {
+                        a.iter_mut().for_each(|v| *v /= sum);
+                    }
+                }
+            }
+            acc.unwrap_or_default()
+        };
+        let object = product(&|p: &Posterior| p.object.to_vec());
+        let weight = product(&|p: &Posterior| p.weight.to_vec());
+        object.get(target.object).copied().unwrap_or(0.0)
+            * weight.get(target.weight.index()).copied().unwrap_or(0.0)
     }
 
     /// Adds contact points, keeping at most [`MAX_CONTACT_POINTS`].

@@ -10,9 +10,11 @@ mod classifier;
 mod contact_state;
 mod cycle;
 mod error;
+mod known_contacts;
 mod perceive;
 mod report;
 mod report_builder;
+mod resume_sweep;
 mod runtime;
 mod runtime_config;
 mod safety;
@@ -25,6 +27,7 @@ pub use classifier::{MissionClassifier, TruthSource, TRUTH_RADIUS_M};
 pub use contact_state::{belief_posterior, Belief, ContactState, PushRecord, MAX_CONTACT_POINTS};
 pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, MissionPhase};
 pub use error::MissionError;
+pub use known_contacts::Recognised;
 pub use report::{
     ClassName, ContactReport, GroundTruthScore, Identification, LabelConfidence, MissionOutcome,
     MissionReport, PerArm, PushReport,

@@ -28,6 +28,37 @@ pub fn hand_contacts(
     Ok(out)
 }
 
+/// `contacts` without the points that lie on the `other` hand (inside its
+/// box, planner half extents `half_extents_m` grown by `margin_m`): the
+/// skin sees the other hand when the two come close (where the arms'
+/// regions meet, or both at one object), and the other hand is not an
+/// object to mark, meet or push.
+pub fn without_other_hand(
+    contacts: ContactSet,
+    other: &HandObservation,
+    half_extents_m: [f64; 3],
+    margin_m: f64,
+) -> ContactSet {
+    let pose = other.pose.to_isometry();
+    // Robot hand frame: x along the fingers (the planner's z), y across the
+    // palm, z out of the palm (the planner's x).
+    let half = [
+        half_extents_m[2] + margin_m,
+        half_extents_m[1] + margin_m,
+        half_extents_m[0] + margin_m,
+    ];
+    let mut out = ContactSet::default();
+    for (cell, p) in contacts.cells.iter().zip(&contacts.points_m) {
+        let local = pose.inverse_transform_point(&Point3::from(*p));
+        let on_other = (0..3).all(|a| local[a].abs() <= half[a]);
+        if !on_other {
+            out.cells.push(*cell);
+            out.points_m.push(*p);
+        }
+    }
+    out
+}
+
 /// The map's view of one hand this cycle: its contacts, one proximity ray
 /// per working cell, and the hand's motion since `previous` (planner
 /// frame, for the hand box sweep).

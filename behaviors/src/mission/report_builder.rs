@@ -58,7 +58,7 @@ pub(super) fn build<R: Robot>(m: &Mission<R>, wall_time_s: f64) -> MissionReport
             })
             .collect();
         let belief = c.belief(m.spec.evidence_policy, fusion).ok().flatten();
-        let centre = c.recent_mean_m(usize::MAX).unwrap_or_default();
+        let centre = w.contact_centre_m(c.id).unwrap_or_default();
         contacts.push(ContactReport {
             id: c.id,
             hand: c.hand,

@@ -10,7 +10,7 @@ use handsight_planning::{BimanualSearch, MapSnapshot, VoxelMap};
 use handsight_robot::{Command, Hand, Observation, PerHand, Robot, CELLS_PER_HAND};
 use nalgebra::{Isometry3, Vector3};
 
-use super::perceive::{hand_contacts, tactile_frame};
+use super::perceive::{hand_contacts, tactile_frame, without_other_hand};
 use super::safety::{check_limits, Peaks};
 use super::stepping::step_skills;
 use super::world::{MissionHandle, MissionWorld, MISSION_HANDLE_KEY};
@@ -71,6 +71,29 @@ impl<R: Robot> Mission<R> {
     ) -> Result<Self, MissionError> {
         spec.limits.validate().map_err(config_error)?;
         spec.runtime.validate().map_err(config_error)?;
+        let skills = &spec.runtime.skills;
+        for (field, guard, limit_field, limit) in [
+            (
+                "runtime.skills.guard_skin_cell_force_n",
+                skills.guard_skin_cell_force_n,
+                "limits.max_skin_cell_force_n",
+                spec.limits.max_skin_cell_force_n,
+            ),
+            (
+                "runtime.skills.guard_wrist_force_n",
+                skills.guard_wrist_force_n,
+                "limits.max_wrist_force_n",
+                spec.limits.max_wrist_force_n,
+            ),
+        ] {
+            if guard >= limit {
+                return Err(MissionError::config(
+                    field,
+                    guard,
+                    format!("below {limit_field} = {limit} N (the skills stop before the safety layer aborts)"),
+                ));
+            }
+        }
         spec.planning.validate()?;
         spec.control.validate()?;
         spec.perception.validate()?;
@@ -88,6 +111,7 @@ impl<R: Robot> Mission<R> {
             encounters: PerHand::default(),
             fresh_contact_s: PerHand::default(),
             sweep_progress: PerHand::new((f64::INFINITY, 0.0), (f64::INFINITY, 0.0)),
+            last_pass_over_s: PerHand::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
             contacts: Vec::new(),
             outcome: None,
             beliefs: Vec::new(),
@@ -201,7 +225,8 @@ impl<R: Robot> Mission<R> {
         let t0 = *self.start_time_s.get_or_insert(obs.time_s);
         if let Some(reason) = check_limits(obs, &self.spec.limits, obs.time_s - t0, &mut self.peaks)
         {
-            return self.abort(reason);
+            let doing = activity(&self.world.lock());
+            return self.abort(format!("{reason}, while {doing}"));
         }
         self.baseline
             .correct(&self.record.observation, dt_s, &mut self.corrected);
@@ -261,9 +286,16 @@ impl<R: Robot> Mission<R> {
         let band = self.spec.runtime.table_contact_band_m;
         let mut sets = PerHand::new(ContactSet::default(), ContactSet::default());
         let mut frames = Vec::with_capacity(2);
+        let half = self.spec.planning.hand.half_extents_m;
+        let margin = self.spec.runtime.other_hand_margin_m;
         for hand in Hand::BOTH {
             let h = &obs.hands[hand];
-            sets[hand] = hand_contacts(h, &self.spec.perception, table_z, band)?;
+            sets[hand] = without_other_hand(
+                hand_contacts(h, &self.spec.perception, table_z, band)?,
+                &obs.hands[hand.other()],
+                half,
+                margin,
+            );
             frames.push(tactile_frame(
                 h,
                 &sets[hand],
@@ -398,6 +430,42 @@ impl<R: Robot> Mission<R> {
     pub fn end_reason(&self) -> Option<&str> {
         self.finished.as_ref().map(|(_, r)| r.as_str())
     }
+}
+
+/// What the hands were doing, for an abort's reason (which skill crossed
+/// a limit): "verifying contact 3 with both hands", "left hand pushing
+/// contact 2, right hand sweeping".
+fn activity(w: &MissionWorld) -> String {
+    use super::world::{ArmSlot, BimanualKind};
+    if let Some(t) = &w.bimanual {
+        return match &t.kind {
+            BimanualKind::Squeeze(s) => format!(
+                "verifying contact {} with both hands ({})",
+                t.contact,
+                s.phase_name()
+            ),
+            BimanualKind::GraspLift(_) => {
+                format!("grasping and lifting contact {} with both hands", t.contact)
+            }
+        };
+    }
+    Hand::BOTH
+        .iter()
+        .map(|h| {
+            let doing = match &w.arms[*h] {
+                ArmSlot::Idle => "idle".to_string(),
+                ArmSlot::Sweep { .. } => "sweeping".to_string(),
+                ArmSlot::Task(t) => match t.kind {
+                    super::world::ArmTaskKind::Push(_) => format!("pushing contact {}", t.contact),
+                    super::world::ArmTaskKind::Reposition { .. } => {
+                        format!("going round contact {}", t.contact)
+                    }
+                },
+            };
+            format!("{} hand {doing}", h.name())
+        })
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 fn phase_of(w: &MissionWorld) -> MissionPhase {

@@ -34,6 +34,27 @@ pub struct RuntimeConfig {
     /// sees no surface its reading is taken as its offset and followed
     /// with this time constant (see `SkinBaseline`).
     pub skin_baseline_tau_s: f64,
+    /// A sweep meeting an object whose contact points' mean lies this close
+    /// (table plane) to a known contact's estimated centre meets that
+    /// contact's object again, m (not in the paper: it pushes each object
+    /// once and does not say what a moved object met again is).
+    pub same_object_radius_m: f64,
+    /// A candidate whose bimanual verification failed before classifying
+    /// it (no feasible grasp, the squeeze touched something on the way) is
+    /// left undecided and taken up again when a sweep meets it, for at
+    /// most this many verifications in all.
+    pub max_verification_attempts: u32,
+    /// Once the search is over without the target, this many of the
+    /// contacts whose evidence gave the target the most probability are
+    /// revisited and verified with both hands before `not_found` (0: the
+    /// paper's flow, which ends there).
+    pub max_revisits: u32,
+    /// A contact is revisited only if its evidence gives the target at
+    /// least this probability (object and weight).
+    pub min_revisit_probability: f64,
+    /// Contact points within this of the other hand's box are the other
+    /// hand, not an object (left out of the contacts and the map), m.
+    pub other_hand_margin_m: f64,
     /// The skills' speeds, gains, tolerances and durations.
     pub skills: SkillsConfig,
 }
@@ -49,6 +70,11 @@ impl Default for RuntimeConfig {
             encounter_force_n: 0.3,
             encounter_persist_s: 0.2,
             skin_baseline_tau_s: 2.0,
+            same_object_radius_m: 0.07,
+            max_verification_attempts: 2,
+            max_revisits: 2,
+            min_revisit_probability: 0.01,
+            other_hand_margin_m: 0.02,
             skills: SkillsConfig::default(),
         }
     }
@@ -113,6 +139,42 @@ impl RuntimeConfig {
             return Err(format!(
                 "runtime.skin_baseline_tau_s = {}: must be in (0, 3600]",
                 self.skin_baseline_tau_s
+            ));
+        }
+        if !(self.same_object_radius_m.is_finite()
+            && (0.0..=0.5).contains(&self.same_object_radius_m))
+        {
+            return Err(format!(
+                "runtime.same_object_radius_m = {}: must be in [0, 0.5]",
+                self.same_object_radius_m
+            ));
+        }
+        if !(1..=10).contains(&self.max_verification_attempts) {
+            return Err(format!(
+                "runtime.max_verification_attempts = {}: must be in 1..=10",
+                self.max_verification_attempts
+            ));
+        }
+        if self.max_revisits > 20 {
+            return Err(format!(
+                "runtime.max_revisits = {}: must be in 0..=20",
+                self.max_revisits
+            ));
+        }
+        if !(self.min_revisit_probability.is_finite()
+            && (0.0..=1.0).contains(&self.min_revisit_probability))
+        {
+            return Err(format!(
+                "runtime.min_revisit_probability = {}: must be in [0, 1]",
+                self.min_revisit_probability
+            ));
+        }
+        if !(self.other_hand_margin_m.is_finite()
+            && (0.0..=0.1).contains(&self.other_hand_margin_m))
+        {
+            return Err(format!(
+                "runtime.other_hand_margin_m = {}: must be in [0, 0.1]",
+                self.other_hand_margin_m
             ));
         }
         self.skills.validate().map_err(|e| e.to_string())

@@ -9,9 +9,9 @@ use nalgebra::Point3;
 use super::world::{arm_of, ArmSlot, ArmTaskKind, BimanualKind};
 use super::{
     BeliefEvent, BeliefStage, ContactState, MissionClassifier, MissionError, MissionWorld,
-    PushRecord,
+    PushRecord, Recognised,
 };
-use crate::skills::{move_through, robot_pose, PushSkill, SkillStatus};
+use crate::skills::{max_cell_force_n, move_through, robot_pose, touched, PushSkill, SkillStatus};
 
 const STOP: HandCommand = HandCommand::Twist(Twist {
     linear: nalgebra::Vector3::new(0.0, 0.0, 0.0),
@@ -143,7 +143,23 @@ fn step_arm<R>(
                     timeout_s,
                 } => {
                     *elapsed_s += dt_s;
-                    let twist = path.step(&w.observation.hands[hand].pose, &skills);
+                    let mut twist = path.step(&w.observation.hands[hand].pose, &skills);
+                    let touching =
+                        path.reached() >= 1 && touched(&w.observation.hands[hand], &skills);
+                    if touching && path.reached() + 1 >= path.len() {
+                        // On the move in to the push start: the object is
+                        // already here, push from where the hand is.
+                        path.finish();
+                        twist = handsight_robot::Twist::zero();
+                    } else if touching {
+                        // Going round hit something (the object larger than
+                        // estimated, or another one): stop rather than press on.
+                        task.outcome = Some(Err(format!(
+                            "re-push repositioning touched something ({:.2} N on a skin cell)",
+                            max_cell_force_n(&w.observation.hands[hand])
+                        )));
+                        return Ok(STOP);
+                    }
                     if path.is_done() {
                         let push = PushSkill::new(hand, *direction, &w.spec.control.push, &skills)?;
                         task.kind = ArmTaskKind::Push(Box::new(push));
@@ -205,16 +221,39 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     let set = &w.contact_sets[hand];
     let cells = &w.observation.hands[hand].skin.cells;
     let mut fresh = Vec::new();
+    let mut pressed = Vec::new();
     let mut force_n = 0.0;
     for (k, p) in set.cells.iter().zip(&set.points_m) {
         let p = Point3::from(*p);
         let marked = regions
             .iter()
             .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01));
+        let cell_force_n = cells.get(*k).map_or(0.0, |c| c.total_force_n().max(0.0));
         if !marked {
             fresh.push(p);
-            force_n += cells.get(*k).map_or(0.0, |c| c.total_force_n().max(0.0));
+            force_n += cell_force_n;
+        } else if cell_force_n >= 0.5 * skills.guard_skin_cell_force_n {
+            pressed.push(p);
         }
+    }
+    // A hand that presses a marked object it should pass over, at half
+    // the skills' cell guard force (the object is taller than the contacts
+    // it was marked from showed, or it moved into the lanes), re-plans over
+    // the map as it is now: the map has taken in the higher contacts, so
+    // the new path lifts higher. Lighter touches (brushing a region's
+    // margin) are left to the stall rule below.
+    // At most once per `sweep_stall_s`: a new path that still presses is
+    // followed (or given up by the stall rule) rather than re-planned again.
+    let now = w.observation.time_s;
+    if !pressed.is_empty() && now - w.last_pass_over_s[hand] >= skills.sweep_stall_s {
+        w.last_pass_over_s[hand] = now;
+        let at = pressed[0];
+        w.note(format!(
+            "{} hand pressed a marked object at {:?}: re-planned over it",
+            hand.name(),
+            [at.x, at.y, at.z]
+        ));
+        return Ok(pass_over(w, hand, &pressed, None));
     }
     if fresh.is_empty() {
         w.fresh_contact_s[hand] = 0.0;
@@ -228,11 +267,47 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
                 || w.fresh_contact_s[hand] >= rt.encounter_persist_s))
     {
         w.fresh_contact_s[hand] = 0.0;
-        let id = w.contacts.len() as u32;
-        let mut c = ContactState::new(id, hand, fresh);
         let v = w.observation.hands[hand].twist.linear;
-        c.approach_direction = (v.norm() > 1e-4).then_some(v);
-        w.contacts.push(c);
+        let approach = (v.norm() > 1e-4).then_some(v);
+        // A pass over that does not take the hand off the object within
+        // `sweep_stall_s` (its points could not be marked, or the new path
+        // leads straight back) is not repeated: the object is met as new.
+        let recent_pass = now - w.last_pass_over_s[hand] < skills.sweep_stall_s;
+        let recognised = match w.recognise(hand, &fresh) {
+            Some(Recognised::Known(_)) if recent_pass => None,
+            r => r,
+        };
+        let id = match recognised {
+            Some(Recognised::Known(id)) => {
+                w.last_pass_over_s[hand] = now;
+                w.note(format!(
+                    "{} hand met contact {id} again: marked where it stands, passed over",
+                    hand.name()
+                ));
+                return Ok(pass_over(w, hand, &fresh, Some(id)));
+            }
+            Some(Recognised::Unfinished(id)) => {
+                w.note(format!(
+                    "{} hand met undecided contact {id} again: taken up again",
+                    hand.name()
+                ));
+                w.unmark_contact(id);
+                if let Some(c) = w.contact_mut(id) {
+                    c.add_points(fresh.iter().copied());
+                    c.encounter_m = fresh;
+                    c.approach_direction = approach;
+                    c.hand = hand;
+                }
+                id
+            }
+            None => {
+                let id = w.contacts.len() as u32;
+                let mut c = ContactState::new(id, hand, fresh);
+                c.approach_direction = approach;
+                w.contacts.push(c);
+                id
+            }
+        };
         w.encounters[hand] = Some(id);
         w.arms[hand] = ArmSlot::Idle;
         return Ok(STOP);
@@ -284,6 +359,47 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
         ));
     }
     Ok(command)
+}
+
+/// The sweeping `hand` touches a known object at `points`: they are marked
+/// (as contact `id`'s object, or as the marked object they lie in) and the
+/// arm re-plans over the map, rising first if it must; the hand stops this
+/// cycle.
+fn pass_over(
+    w: &mut MissionWorld,
+    hand: Hand,
+    points: &[Point3<f64>],
+    id: Option<u32>,
+) -> HandCommand {
+    match id {
+        Some(id) => {
+            if let Some(c) = w.contact_mut(id) {
+                c.add_points(points.iter().copied());
+            }
+            let label = w.non_target_label(id, w.spec.evidence_policy);
+            w.mark_contact_at(id, points, label, false);
+        }
+        None => {
+            // Relabel the marked object the points lie in, so that its
+            // region takes in the contacts seen since it was marked.
+            let objects: Vec<_> = w.map.objects().to_vec();
+            for p in points {
+                let Some(v) = w.map.grid().locate(p) else {
+                    continue;
+                };
+                let flat = w.map.grid().flat(v);
+                if let Some(o) = objects
+                    .iter()
+                    .find(|o| o.voxels().binary_search(&flat).is_ok())
+                {
+                    let _ = w.map.label_object(p, o.label().clone());
+                    break;
+                }
+            }
+        }
+    }
+    w.resume_sweep(hand);
+    STOP
 }
 
 /// Classifies a finished push (or squeeze) of contact `id`, records it on

@@ -107,6 +107,9 @@ pub struct MissionWorld {
     pub sweep_progress: PerHand<(f64, f64)>,
     /// How long each sweeping hand has felt fresh contact without a pause, s.
     pub fresh_contact_s: PerHand<f64>,
+    /// When each sweeping hand last re-planned over a marked object it
+    /// pressed (observation time, s).
+    pub last_pass_over_s: PerHand<f64>,
     /// Every contact, in the order met.
     pub contacts: Vec<ContactState>,
     /// The mission's verdict, once a node or the runtime gave it.

@@ -3,6 +3,7 @@
 //! observation, returning hand commands. Controllers come from
 //! `handsight-control`; skills sequence them and decide when they are done.
 
+mod force_guard;
 mod grasp_lift;
 mod hand_frames;
 mod path_following;
@@ -14,6 +15,7 @@ mod skills_config;
 mod squeeze;
 mod trajectory;
 
+pub use force_guard::{guard_crossed, max_cell_force_n, touched, wrist_force_n};
 pub use grasp_lift::GraspLiftHold;
 pub use hand_frames::{
     hand_measurement, palm_normal, planner_pose, robot_orientation, robot_pose, skin_tare,

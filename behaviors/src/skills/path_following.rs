@@ -62,6 +62,21 @@ impl PathFollower {
         self.cursor >= self.waypoints.len()
     }
 
+    /// How many waypoints the path has.
+    pub fn len(&self) -> usize {
+        self.waypoints.len()
+    }
+
+    /// Whether the path has no waypoints.
+    pub fn is_empty(&self) -> bool {
+        self.waypoints.is_empty()
+    }
+
+    /// Ends the path where the hand is (every waypoint counts as reached).
+    pub fn finish(&mut self) {
+        self.cursor = self.waypoints.len();
+    }
+
     /// How many waypoints have been reached.
     pub fn reached(&self) -> usize {
         self.cursor

@@ -7,6 +7,7 @@ use handsight_perception::RepresentationConfig;
 use handsight_robot::{Hand, HandCommand, Observation, PerHand, Twist, Wrench};
 use nalgebra::{Isometry3, Translation3, Unit, Vector3};
 
+use super::force_guard::guard_crossed;
 use super::hand_frames::{hand_measurement, skin_tare};
 use super::pose_tracking::{distance_m, track_pose};
 use super::{SkillStatus, SkillsConfig, Trajectory};
@@ -27,7 +28,9 @@ enum Phase {
 /// The skin is tared at the first step (the hand is expected to be near
 /// the object, not pressing it). Ends [`SkillStatus::Succeeded`] once the
 /// push distance is covered, or the object held the hand back for
-/// `push_time_factor` times the push's duration ([`PushSkill::blocked`]),
+/// `push_time_factor` times the push's duration, or a cell or the wrist
+/// felt more than the skills' guard force ([`PushSkill::blocked`],
+/// [`PushSkill::guard`]),
 /// and the hand has backed off `push_retract_m`; [`SkillStatus::Failed`]
 /// when the back-off takes longer than the timeout (the hand then holds
 /// still).
@@ -49,6 +52,7 @@ pub struct PushSkill {
     blocked: bool,
     retract_to: Option<Isometry3<f64>>,
     peak_contact_force_n: f64,
+    guard: Option<String>,
 }
 
 impl PushSkill {
@@ -81,6 +85,7 @@ impl PushSkill {
             blocked: false,
             retract_to: None,
             peak_contact_force_n: 0.0,
+            guard: None,
         })
     }
 
@@ -119,7 +124,15 @@ impl PushSkill {
                 self.push_s += dt_s;
                 // A push the object stops (too heavy for the blocked-push
                 // force) still gives a trajectory: end it after its time.
-                self.blocked = !step.done && self.push_s >= self.max_push_s;
+                // A push whose hand presses a cell or its wrist past the
+                // skills' guard (the object wedged against another, or
+                // pressed from the side the force limit does not see) ends
+                // there too, well before the safety limit.
+                if self.guard.is_none() {
+                    self.guard = guard_crossed(h, &self.skills);
+                }
+                self.blocked =
+                    !step.done && (self.push_s >= self.max_push_s || self.guard.is_some());
                 if step.done || self.blocked {
                     self.phase = Phase::Retracting;
                     let back = h.pose.position_m
@@ -178,6 +191,11 @@ impl PushSkill {
     /// Whether the push ended held back by the object, short of its distance.
     pub fn blocked(&self) -> bool {
         self.blocked
+    }
+
+    /// Why the push was cut short by the skills' force guard, if it was.
+    pub fn guard(&self) -> Option<&str> {
+        self.guard.as_deref()
     }
 
     /// Largest contact force against the push direction so far, N.

@@ -60,6 +60,18 @@ pub struct SkillsConfig {
     /// A hand whose contact force stays below the closing threshold this
     /// long while gripping has lost the object, s.
     pub lost_contact_s: f64,
+    /// A skill stops pressing when a skin cell of its hand feels more than
+    /// this, N: well below the safety limit (`limits.max_skin_cell_force_n`,
+    /// 15 N), which aborts the mission.
+    pub guard_skin_cell_force_n: f64,
+    /// ... or when its wrist feels more than this, N (the safety limit
+    /// `limits.max_wrist_force_n` is 40 N; the hand's own weight is about 8 N
+    /// of the reading).
+    pub guard_wrist_force_n: f64,
+    /// A hand moving through free space (grasp approach, going round for a
+    /// re-push) has touched something when a skin cell feels this much, N
+    /// (cell noise is about 0.02 N).
+    pub approach_touch_force_n: f64,
 }
 
 impl Default for SkillsConfig {
@@ -85,6 +97,9 @@ impl Default for SkillsConfig {
             lift_speed_m_per_s: 0.05,
             hold_s: 2.0,
             lost_contact_s: 0.3,
+            guard_skin_cell_force_n: 9.0,
+            guard_wrist_force_n: 28.0,
+            approach_touch_force_n: 1.0,
         }
     }
 }
@@ -108,6 +123,17 @@ impl SkillsConfig {
             ("lift_height_m", self.lift_height_m, 0.5),
             ("lift_speed_m_per_s", self.lift_speed_m_per_s, 1.0),
             ("lost_contact_s", self.lost_contact_s, 10.0),
+            (
+                "guard_skin_cell_force_n",
+                self.guard_skin_cell_force_n,
+                1000.0,
+            ),
+            ("guard_wrist_force_n", self.guard_wrist_force_n, 1000.0),
+            (
+                "approach_touch_force_n",
+                self.approach_touch_force_n,
+                1000.0,
+            ),
         ];
         for (name, v, max) in positive {
             if !(v.is_finite() && v > 0.0 && v <= max) {

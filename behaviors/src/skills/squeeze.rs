@@ -10,6 +10,7 @@ use handsight_planning::BimanualGrasp;
 use handsight_robot::{EePose, Hand, HandCommand, Observation, PerHand, Twist, Wrench};
 use nalgebra::{Isometry3, Translation3, Vector3};
 
+use super::force_guard::{guard_crossed, max_cell_force_n, touched};
 use super::hand_frames::{hand_measurement, robot_orientation, skin_tare};
 use super::{PathFollower, SkillStatus, SkillsConfig, Trajectory};
 use crate::mission::MissionError;
@@ -83,19 +84,20 @@ impl VerificationSqueeze {
     }
 
     /// The squeeze for a synthesised grasp, from the hands at `start`: each
-    /// hand rises to `transit_height_m`, moves over its approach pose,
+    /// hand rises to `transit_z_m` (world; at least the table plus
+    /// `transit_height_m`, higher over tall marked objects), moves over its approach pose,
     /// descends to it, then goes in to `pre_touch_gap_m` short of the touch
     /// distance (at least `min_touch_distance_m`: a cloud seen from one side
     /// underestimates the width), palm on the grasp axis.
     pub fn from_grasp(
         grasp: &BimanualGrasp,
         min_touch_distance_m: f64,
-        table_z_m: f64,
+        transit_z_m: f64,
         start: PerHand<EePose>,
         closing: &GraspClosingConfig,
         skills: &SkillsConfig,
     ) -> Result<Self, MissionError> {
-        let transit_z = table_z_m + skills.transit_height_m;
+        let transit_z = transit_z_m;
         let mut paths = PerHand::new(Vec::new(), Vec::new());
         let mut directions = PerHand::new(Vector3::zeros(), Vector3::zeros());
         for hand in Hand::BOTH {
@@ -147,6 +149,27 @@ impl VerificationSqueeze {
             Phase::Approaching => {
                 let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
                 for hand in Hand::BOTH {
+                    // A hand that touches something on the way (the object
+                    // wider than the grasp cloud showed, or another object)
+                    // stops there instead of driving on into it: on the
+                    // last move in, it is touching the candidate and closes
+                    // from there; anywhere else the squeeze fails. (The
+                    // first move, straight up from where the hand was, is
+                    // not checked: the hand may still touch what it left.)
+                    if !self.paths[hand].is_done()
+                        && self.paths[hand].reached() >= 1
+                        && touched(&obs.hands[hand], &self.skills)
+                    {
+                        if self.paths[hand].reached() + 1 >= self.paths[hand].len() {
+                            self.paths[hand].finish();
+                        } else {
+                            return Ok(self.fail(format!(
+                                "{} hand touched something ({:.2} N on a skin cell) on its way to the grasp",
+                                hand.name(),
+                                max_cell_force_n(&obs.hands[hand])
+                            )));
+                        }
+                    }
                     out[hand] = HandCommand::Twist(
                         self.paths[hand].step(&obs.hands[hand].pose, &self.skills),
                     );
@@ -182,6 +205,12 @@ impl VerificationSqueeze {
                     let step = self.closers[hand].step(&m)?;
                     self.contact_force_n[hand] = step.contact_force_n;
                     out[hand] = HandCommand::Twist(step.twist);
+                }
+                if let Some(why) = Hand::BOTH
+                    .into_iter()
+                    .find_map(|h| guard_crossed(&obs.hands[h], &self.skills))
+                {
+                    return Ok(self.fail(format!("squeeze stopped: {why}")));
                 }
                 let touching = Hand::BOTH
                     .into_iter()
@@ -244,6 +273,16 @@ impl VerificationSqueeze {
     /// The skin tare taken before closing (for the grasp that follows).
     pub fn tare(&self) -> PerHand<Wrench> {
         self.tare
+    }
+
+    /// The step it is at: approaching, closing, recording or holding.
+    pub fn phase_name(&self) -> &'static str {
+        match self.phase {
+            Phase::Approaching => "approaching",
+            Phase::Closing => "closing",
+            Phase::Recording => "recording",
+            Phase::Holding => "holding",
+        }
     }
 
     /// Whether both hands have touched (closing turned to regulation).

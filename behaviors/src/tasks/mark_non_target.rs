@@ -1,8 +1,6 @@
 //! `MarkNonTarget`: the contact becomes a collision region of the map.
 
-use handsight_planning::ObjectLabel;
-
-use crate::mission::{class_name, MissionHandle};
+use crate::mission::MissionHandle;
 use crate::tree::leaves::SyncAction;
 use crate::tree::{NodeError, PortSpec, TickCtx};
 
@@ -13,7 +11,8 @@ use super::task_context::{contact_port, need, policy_port, read_contact, read_po
 /// ran): the planner then lifts the hand over it, to the highest contact
 /// seen in its columns plus the margin (paper 003, III-B b).
 ///
-/// - SUCCESS: marked (or already marked).
+/// - SUCCESS: marked (its earlier marks, which a push left behind, are
+///   dropped), or already marked and no contact voxel to mark anew.
 /// - FAILURE: none of its contact points lies in a contact voxel (nothing
 ///   to mark).
 ///
@@ -37,38 +36,18 @@ impl SyncAction for MarkNonTarget {
         let id = read_contact(ctx)?;
         let policy = read_policy(ctx)?;
         let mut w = need(&self.handle, "MarkNonTarget")?.lock();
-        let fusion = w.spec.perception.fusion.clone();
-        let names = w.spec.class_names.clone();
         let c = w
             .contact(id)
             .ok_or_else(|| NodeError::new(format!("MarkNonTarget: no contact {id}")))?;
-        if let Some(o) = c.map_object {
-            if w.map.object(o).is_ok() {
-                return Ok(true);
-            }
-        }
-        let belief = match c.verification_belief() {
-            Ok(Some(b)) => Some(b),
-            _ => c.belief(policy, &fusion).ok().flatten(),
-        };
-        let label = ObjectLabel {
-            class: belief
-                .map(|b| class_name(&b.label, &names).object)
-                .unwrap_or_else(|| "unclassified".into()),
-            confidence: belief
-                .map(|b| b.object_confidence.clamp(0.0, 1.0))
-                .unwrap_or(0.0),
-            is_target: false,
-        };
         let seeds: Vec<_> = c.points_m.iter().rev().copied().collect();
-        for seed in seeds {
-            if let Ok(object) = w.map.label_object(&seed, label.clone()) {
-                if let Some(c) = w.contact_mut(id) {
-                    c.map_object = Some(object);
-                }
-                return Ok(true);
-            }
+        let label = w.non_target_label(id, policy);
+        // Marked where it was last touched; earlier marks are dropped (the
+        // pushes moved it away from them).
+        if w.mark_contact_at(id, &seeds, label, true) {
+            return Ok(true);
         }
-        Ok(false)
+        let c = w.contact(id);
+        Ok(c.and_then(|c| c.map_object)
+            .is_some_and(|o| w.map.object(o).is_ok()))
     }
 }

@@ -11,7 +11,9 @@ mod explore_lane;
 mod grasp_lift_hold;
 mod is_confident;
 mod is_target;
+mod is_undecided;
 mod mark_non_target;
+mod pick_revisit;
 mod push_classify;
 mod repush;
 mod task_context;
@@ -24,7 +26,9 @@ pub use explore_lane::ExploreLane;
 pub use grasp_lift_hold::GraspLiftHold;
 pub use is_confident::IsConfident;
 pub use is_target::IsTarget;
+pub use is_undecided::IsUndecided;
 pub use mark_non_target::MarkNonTarget;
+pub use pick_revisit::PickRevisit;
 pub use push_classify::PushClassify;
 pub use repush::Repush;
 pub use task_context::mission_handle;
@@ -34,14 +38,16 @@ pub use watch_search::{SearchComplete, WatchSearch};
 use crate::tree::Registry;
 
 /// The registration IDs of the task nodes.
-pub const TASK_NODE_IDS: [&str; 12] = [
+pub const TASK_NODE_IDS: [&str; 14] = [
     "AllocateGraspForce",
     "EndMission",
     "ExploreLane",
     "GraspLiftHold",
     "IsConfident",
     "IsTarget",
+    "IsUndecided",
     "MarkNonTarget",
+    "PickRevisit",
     "PushClassify",
     "Repush",
     "SearchComplete",
@@ -121,6 +127,18 @@ pub fn register_task_nodes(registry: &mut Registry) {
         "IsTarget",
         is_target::ports(),
         "The contact's combined belief is the target (object and weight), confidently"
+    );
+    condition!(
+        IsUndecided,
+        "IsUndecided",
+        is_undecided::ports(),
+        "A candidate whose verification or grasp failed is still to be decided (taken up again, not marked)"
+    );
+    sync!(
+        PickRevisit,
+        "PickRevisit",
+        pick_revisit::ports(),
+        "Once the search is over: the contact whose evidence gives the target the most probability, to verify again"
     );
     sync!(
         MarkNonTarget,

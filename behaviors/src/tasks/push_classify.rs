@@ -49,8 +49,14 @@ impl StatefulAction for PushClassify {
         let Some(c) = w.contact_mut(id) else {
             return Err(NodeError::new(format!("PushClassify: no contact {id}")));
         };
-        let k = c.points_m.len().min(200);
-        let recent = c.points_m[c.points_m.len() - k..].to_vec();
+        // Eq. 3 from the points of the latest encounter (for an object met
+        // again, the side met now, not the sides pushed before).
+        let recent = if c.encounter_m.is_empty() {
+            let k = c.points_m.len().min(200);
+            c.points_m[c.points_m.len() - k..].to_vec()
+        } else {
+            c.encounter_m.clone()
+        };
         let Ok(plan) = plan_push(
             &here,
             &recent,

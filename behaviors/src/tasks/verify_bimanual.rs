@@ -40,8 +40,19 @@ fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
     cloud
 }
 
+fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
+    let n = cloud.len().max(1) as f64;
+    let c = cloud
+        .iter()
+        .fold(nalgebra::Vector3::zeros(), |a, p| a + p.coords)
+        / n;
+    [c.x, c.y, c.z]
+}
+
 /// Synthesises an opposing two-hand grasp from the contact as it lies now
 /// (its last 300 contact points, mirrored through the estimated centre;
+/// its own marks and any mark centred within `same_object_radius_m` of it
+/// are not obstacles;
 /// deterministic, narrowest axis first), moves
 /// both hands to it,
 /// closes in to the 0.3 N contact threshold, records both hands and has
@@ -79,12 +90,24 @@ impl StatefulAction for VerifyBimanual {
         let c = w
             .contact(id)
             .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
-        let own = c.map_object;
+        // The candidate's own marks, and marks whose centre lies within
+        // `same_object_radius_m` of its estimated centre (another side of
+        // it, marked before it was recognised), are not obstacles to its
+        // grasp.
+        let own = c.marks.clone();
+        let centre = w.contact_centre_m(id);
+        let radius = w.spec.runtime.same_object_radius_m;
         let regions: Vec<_> = w
             .map
             .collision_regions()
             .into_iter()
-            .filter(|r| r.object.is_none() || r.object != own)
+            .filter(|r| r.object.is_none_or(|o| !own.contains(&o)))
+            .filter(|r| {
+                centre.is_none_or(|c| {
+                    let m = nalgebra::center(&r.min_m, &r.max_m);
+                    ((m.x - c.x).powi(2) + (m.y - c.y).powi(2)).sqrt() >= radius
+                })
+            })
             .collect();
         let cloud = grasp_cloud(c, &w.spec.planning.push);
         let synthesis =
@@ -93,8 +116,30 @@ impl StatefulAction for VerifyBimanual {
         let planning = &w.spec.planning;
         let min_touch = planning.hand.half_extents_m[0] + planning.push.assumed_object_radius_m;
         w.identified = Some(id);
-        let GraspSynthesis::Feasible(grasp) = synthesis else {
-            return Ok(NodeStatus::Failure);
+        if let Some(c) = w.contact_mut(id) {
+            c.verification_attempts += 1;
+        }
+        let grasp = match synthesis {
+            GraspSynthesis::Feasible(grasp) => grasp,
+            GraspSynthesis::Infeasible(why) => {
+                let centre = cloud_centre(&cloud);
+                let near: Vec<_> = regions
+                    .iter()
+                    .map(|r| {
+                        let m = nalgebra::center(&r.min_m, &r.max_m);
+                        let size = r.max_m - r.min_m;
+                        format!(
+                            "[{:.2}, {:.2}] {:.2}x{:.2}x{:.2}",
+                            m.x, m.y, size.x, size.y, size.z
+                        )
+                    })
+                    .collect();
+                w.note(format!(
+                    "verification of contact {id}: no feasible grasp around {centre:?} ({why:?}); obstacles (centre, size): {}",
+                    near.join(", ")
+                ));
+                return Ok(NodeStatus::Failure);
+            }
         };
         let start = PerHand::new(
             w.observation.hands.left.pose,
@@ -103,7 +148,7 @@ impl StatefulAction for VerifyBimanual {
         let squeeze = VerificationSqueeze::from_grasp(
             &grasp,
             min_touch,
-            w.table_z_m(),
+            w.transit_z_m(),
             start,
             &w.spec.control.grasp_closing,
             &w.spec.runtime.skills,

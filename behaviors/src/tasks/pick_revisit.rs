@@ -1,0 +1,71 @@
+//! `PickRevisit`: before ending `not_found`, pick the contact most likely
+//! to have been the target after all.
+
+use crate::mission::MissionHandle;
+use crate::tree::leaves::SyncAction;
+use crate::tree::{NodeError, PortSpec, TickCtx};
+
+use super::task_context::need;
+
+/// A single-hand decision that is confidently wrong loses the target for
+/// good in paper 003's flow: it is marked and flown over. Once the search
+/// is over without the target, this picks, among the contacts not yet
+/// revisited, the one whose evidence (every push's voted posterior and the
+/// verification's, multiplied) gives the target (object and weight) the
+/// most probability, if at least `runtime.min_revisit_probability`, and
+/// at most `runtime.max_revisits` contacts per mission. The tree then
+/// verifies it with both hands where it was last touched; only a
+/// verification naming the target leads to the grasp, so a revisit never
+/// lifts what verification does not confirm.
+///
+/// - SUCCESS: `contact` is the contact to revisit (marked as revisited).
+/// - FAILURE: no contact left to revisit (or the budget is spent).
+///
+/// Ports: `contact` (output, int).
+///
+/// ```xml
+/// <PickRevisit contact="{candidate}"/>
+/// ```
+pub struct PickRevisit {
+    /// The mission, when built by one.
+    pub handle: Option<MissionHandle>,
+}
+
+/// Its ports.
+pub fn ports() -> Vec<PortSpec> {
+    vec![PortSpec::output::<i64>(
+        "contact",
+        "the contact to revisit (the likeliest target)",
+    )]
+}
+
+impl SyncAction for PickRevisit {
+    fn tick(&mut self, ctx: &mut TickCtx<'_>) -> Result<bool, NodeError> {
+        let mut w = need(&self.handle, "PickRevisit")?.lock();
+        let rt = w.spec.runtime.clone();
+        let target = w.spec.target;
+        let done = w.contacts.iter().filter(|c| c.revisited).count();
+        if done >= rt.max_revisits as usize {
+            return Ok(false);
+        }
+        let mut best: Option<(f64, u32)> = None;
+        for c in w.contacts.iter().filter(|c| !c.revisited) {
+            let p = c.target_probability(&target);
+            if p >= rt.min_revisit_probability && best.is_none_or(|(b, _)| p > b) {
+                best = Some((p, c.id));
+            }
+        }
+        let Some((p, id)) = best else {
+            return Ok(false);
+        };
+        if let Some(c) = w.contact_mut(id) {
+            c.revisited = true;
+        }
+        w.note(format!(
+            "search over without the target: revisiting contact {id} (target probability {p:.3})"
+        ));
+        drop(w);
+        ctx.set_output("contact", id as i64)?;
+        Ok(true)
+    }
+}

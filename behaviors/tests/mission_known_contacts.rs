@@ -1,0 +1,200 @@
+//! The rules behind issue 8's mission fixes, on the mission world of a
+//! simulated run that has not stepped: an object a sweep meets again is
+//! recognised by its estimated centre (a decided one is passed over, an
+//! undecided one taken up, never pushed and classified as new); centre
+//! estimates stay on the table; a candidate whose verification failed
+//! before classifying it stays undecided for a second try; and the
+//! end-of-search revisit ranks contacts by the target's probability.
+
+mod mission_common;
+
+use handsight_behaviors::mission::{ContactState, Mission, MissionWorld, PushRecord, Recognised};
+use handsight_perception::{
+    ClassVote, Label, Posterior, Vote, WeightClass, OBJECT_CLASSES, WEIGHT_CLASSES,
+};
+use handsight_robot::Hand;
+use handsight_sim::SimRobot;
+use mission_common::*;
+use nalgebra::{Point3, Vector3};
+
+fn mission() -> Mission<SimRobot> {
+    let seed = 3;
+    let config = sim_config(seed);
+    let scene = scene(
+        "[[object]]\nname = \"mug\"\nweight = \"light\"\nposition_m = [0.25, -0.15]\n",
+        &config,
+    );
+    let robot = SimRobot::new(config, &scene).unwrap();
+    Mission::new(
+        spec("tomato_soup_can", WeightClass::Light, seed),
+        robot,
+        perfect(seed),
+    )
+    .unwrap()
+}
+
+/// A push along +x whose windows all say `object`/`weight` at `confidence`
+/// (the rest of the mass spread evenly).
+fn push(object: usize, weight: WeightClass, confidence: f64) -> PushRecord {
+    let mut p = Posterior {
+        object: [(1.0 - confidence) / (OBJECT_CLASSES - 1) as f64; OBJECT_CLASSES],
+        weight: [(1.0 - confidence) / (WEIGHT_CLASSES - 1) as f64; WEIGHT_CLASSES],
+    };
+    p.object[object] = confidence;
+    p.weight[weight.index()] = confidence;
+    let vote = |class| ClassVote {
+        class,
+        confidence,
+        votes: 3,
+        windows: 3,
+    };
+    PushRecord {
+        start_m: Vector3::new(0.15, -0.15, 0.06),
+        direction: Vector3::x(),
+        posteriors: vec![p; 3],
+        vote: Vote {
+            object: vote(object),
+            weight: vote(weight.index()),
+        },
+    }
+}
+
+/// A contact met at points around `(x, y)` with the given pushes.
+fn contact(w: &mut MissionWorld, x: f64, y: f64, pushes: Vec<PushRecord>) -> u32 {
+    let id = w.contacts.len() as u32;
+    let points = (0..20)
+        .map(|k| Point3::new(x, y + 0.002 * k as f64, 0.06))
+        .collect();
+    let mut c = ContactState::new(id, Hand::Right, points);
+    c.pushes = pushes;
+    w.contacts.push(c);
+    id
+}
+
+fn points_at(x: f64, y: f64) -> Vec<Point3<f64>> {
+    (0..8)
+        .map(|k| Point3::new(x, y + 0.003 * k as f64, 0.06))
+        .collect()
+}
+
+#[test]
+fn a_decided_object_met_again_beside_its_marked_side_is_recognised_not_new() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let mug = class_of("mug");
+    // Pushed along +x at x = 0.20: its centre is estimated 4 cm further in.
+    let id = contact(
+        &mut w,
+        0.20,
+        -0.15,
+        vec![push(mug, WeightClass::Light, 0.97)],
+    );
+    let centre = w.contact_centre_m(id).unwrap();
+    assert!((centre.x - 0.24).abs() < 1e-9, "{centre:?}");
+    // The far side of the mug, met by the other hand.
+    assert_eq!(
+        w.recognise(Hand::Left, &points_at(0.28, -0.15)),
+        Some(Recognised::Known(id))
+    );
+    // Another object 20 cm away is new.
+    assert_eq!(w.recognise(Hand::Left, &points_at(0.28, 0.10)), None);
+}
+
+#[test]
+fn an_undecided_contact_met_again_is_taken_up_and_one_out_of_pushes_is_passed_over() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let mug = class_of("mug");
+    let low = contact(
+        &mut w,
+        0.20,
+        -0.15,
+        vec![push(mug, WeightClass::Light, 0.6)],
+    );
+    assert!(w.is_unfinished(low));
+    assert_eq!(
+        w.recognise(Hand::Left, &points_at(0.27, -0.15)),
+        Some(Recognised::Unfinished(low))
+    );
+    // Four pushes (the first and three re-pushes), still below tau_cls:
+    // decided as it is, never pushed a fifth time.
+    let spent = contact(
+        &mut w,
+        0.20,
+        0.15,
+        vec![push(mug, WeightClass::Light, 0.6); 4],
+    );
+    assert!(!w.is_unfinished(spent));
+    assert_eq!(
+        w.recognise(Hand::Left, &points_at(0.27, 0.15)),
+        Some(Recognised::Known(spent))
+    );
+}
+
+#[test]
+fn a_candidate_whose_verification_never_classified_it_stays_undecided_for_a_second_try() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let can = class_of("tomato_soup_can");
+    let id = contact(
+        &mut w,
+        0.20,
+        -0.15,
+        vec![push(can, WeightClass::Light, 0.95)],
+    );
+    w.contact_mut(id).unwrap().taken_as_target = true;
+    w.contact_mut(id).unwrap().verification_attempts = 1;
+    assert!(w.is_unfinished(id), "one failed verification: undecided");
+    w.contact_mut(id).unwrap().verification_attempts = 2;
+    assert!(!w.is_unfinished(id), "out of verifications");
+    // A verification that rejected it decides it at once.
+    w.contact_mut(id).unwrap().verification_attempts = 1;
+    w.contact_mut(id).unwrap().verification = Some(push(class_of("mug"), WeightClass::Light, 0.9));
+    assert!(!w.is_unfinished(id));
+}
+
+#[test]
+fn centre_estimates_stay_on_the_table() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let mug = class_of("mug");
+    // Contact points past the map's front edge (x < 0), pushed along -x.
+    let id = contact(
+        &mut w,
+        -0.01,
+        0.0,
+        vec![push(mug, WeightClass::Light, 0.97)],
+    );
+    w.contact_mut(id).unwrap().pushes[0].direction = -Vector3::x();
+    let [lo, hi] = w.map_bounds_xy_m();
+    let c = w.contact_centre_m(id).unwrap();
+    assert!(
+        c.x >= lo[0] && c.x <= hi[0] && c.y >= lo[1] && c.y <= hi[1],
+        "{c:?}"
+    );
+}
+
+#[test]
+fn the_target_probability_ranks_a_misread_target_above_a_plain_non_target() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let target = Label::new(class_of("tomato_soup_can"), WeightClass::Light).unwrap();
+    let mug = class_of("mug");
+    let plain = contact(
+        &mut w,
+        0.20,
+        -0.15,
+        vec![push(mug, WeightClass::Light, 0.95)],
+    );
+    // Read as a mug, but with a third of the object mass on the can.
+    let mut misread = push(mug, WeightClass::Light, 0.6);
+    for p in &mut misread.posteriors {
+        p.object.fill(0.1 / (OBJECT_CLASSES - 2) as f64);
+        p.object[mug] = 0.6;
+        p.object[target.object] = 0.3;
+    }
+    let doubt = contact(&mut w, 0.20, 0.15, vec![misread]);
+    let p_plain = w.contact(plain).unwrap().target_probability(&target);
+    let p_doubt = w.contact(doubt).unwrap().target_probability(&target);
+    assert!(p_doubt > 10.0 * p_plain, "{p_doubt} vs {p_plain}");
+}
