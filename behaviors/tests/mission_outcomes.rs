@@ -97,9 +97,17 @@ fn an_absent_target_is_not_found_with_at_least_99_percent_coverage() {
     assert_eq!(outcome, MissionOutcome::NotFound, "{}", report.reason);
     assert!(report.coverage.left >= 0.99 && report.coverage.right >= 0.99);
     assert!(report.coverage_total >= 0.99);
-    // The mug may be met again after a push moved it out of its marked
-    // region; every contact is the mug, none is taken for the target.
-    assert!(!report.contacts.is_empty());
+    // The mug is met again beside its marked side after the push moved it
+    // (issue 8): recognised by its estimated centre and passed over, never
+    // pushed and classified as a new contact.
+    assert_eq!(report.contacts.len(), 1, "{:?}", report.contacts);
+    assert!(
+        mission
+            .notes()
+            .iter()
+            .any(|n| n.contains("met contact 0 again")),
+        "the mug was not met again: the scene no longer tests recognition"
+    );
     assert!(report
         .contacts
         .iter()

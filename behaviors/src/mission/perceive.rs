@@ -31,8 +31,9 @@ pub fn hand_contacts(
 /// `contacts` without the points that lie on the `other` hand (inside its
 /// box, planner half extents `half_extents_m` grown by `margin_m`): the
 /// skin sees the other hand when the two come close (where the arms'
-/// regions meet, or both at one object), and the other hand is not an
-/// object to mark, meet or push.
+/// regions meet, or both at one object), and a moving hand is not an
+/// object to mark, meet or push (the runtime applies this while the other
+/// hand moves; a parked hand is met as a fixed obstacle).
 pub fn without_other_hand(
     contacts: ContactSet,
     other: &HandObservation,
@@ -90,5 +91,39 @@ pub fn tactile_frame(
             from: previous.copied().unwrap_or(now),
             to: now,
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use handsight_robot::EePose;
+    use nalgebra::{UnitQuaternion, Vector3};
+
+    #[test]
+    fn points_on_the_other_hand_are_not_contacts() {
+        // The other hand at (0.3, 0, 0.1), fingers down (robot x = -z), palm
+        // facing +x: its box is 4 cm thick along x, 9 cm wide along y and
+        // 16 cm tall, grown by 2 cm.
+        let other = HandObservation {
+            pose: EePose {
+                position_m: Vector3::new(0.3, 0.0, 0.1),
+                orientation: UnitQuaternion::from_axis_angle(
+                    &Vector3::y_axis(),
+                    std::f64::consts::FRAC_PI_2,
+                ),
+            },
+            ..HandObservation::default()
+        };
+        let contacts = ContactSet {
+            cells: vec![1, 2, 3],
+            points_m: vec![
+                Vector3::new(0.335, 0.02, 0.15), // on its palm side, within 2 cm
+                Vector3::new(0.3, 0.06, 0.03),   // by its fingertips, at its side
+                Vector3::new(0.38, 0.0, 0.1),    // 8 cm in front of the palm
+            ],
+        };
+        let kept = without_other_hand(contacts, &other, [0.02, 0.045, 0.08], 0.02);
+        assert_eq!(kept.cells, vec![3]);
     }
 }

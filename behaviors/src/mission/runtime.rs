@@ -112,6 +112,7 @@ impl<R: Robot> Mission<R> {
             fresh_contact_s: PerHand::default(),
             sweep_progress: PerHand::new((f64::INFINITY, 0.0), (f64::INFINITY, 0.0)),
             last_pass_over_s: PerHand::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+            other_hand_near: PerHand::new(false, false),
             contacts: Vec::new(),
             outcome: None,
             beliefs: Vec::new(),
@@ -288,14 +289,32 @@ impl<R: Robot> Mission<R> {
         let mut frames = Vec::with_capacity(2);
         let half = self.spec.planning.hand.half_extents_m;
         let margin = self.spec.runtime.other_hand_margin_m;
+        let mut near = PerHand::new(false, false);
+        // A moving hand (sweeping its lanes or working at a contact) is not
+        // an object; a parked one is a fixed obstacle, met and marked as
+        // any other.
+        let moving = PerHand::from_fn(|h| {
+            use super::world::ArmSlot;
+            let lanes_left = match h {
+                Hand::Left => w.search.left.next_pose().is_some(),
+                Hand::Right => w.search.right.next_pose().is_some(),
+            };
+            match &w.arms[h] {
+                ArmSlot::Task(_) => true,
+                ArmSlot::Sweep { .. } => lanes_left,
+                ArmSlot::Idle => false,
+            }
+        });
         for hand in Hand::BOTH {
             let h = &obs.hands[hand];
-            sets[hand] = without_other_hand(
-                hand_contacts(h, &self.spec.perception, table_z, band)?,
-                &obs.hands[hand.other()],
-                half,
-                margin,
-            );
+            let all = hand_contacts(h, &self.spec.perception, table_z, band)?;
+            if !moving[hand.other()] {
+                sets[hand] = all;
+            } else {
+                let n = all.cells.len();
+                sets[hand] = without_other_hand(all, &obs.hands[hand.other()], half, margin);
+                near[hand] = sets[hand].cells.len() < n;
+            }
             frames.push(tactile_frame(
                 h,
                 &sets[hand],
@@ -305,6 +324,7 @@ impl<R: Robot> Mission<R> {
         }
         w.map.integrate(&frames)?;
         w.contact_sets = sets;
+        w.other_hand_near = near;
         w.observation.clone_from(obs);
         let obs = &self.record.observation;
         let repr = &self.spec.perception.representation;

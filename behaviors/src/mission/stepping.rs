@@ -315,10 +315,26 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     let pose = w.observation.hands[hand].pose;
     let stall_limit_s = skills.sweep_stall_s;
     let (best_m, stalled_s) = &mut w.sweep_progress[hand];
+    let other_near = w.other_hand_near[hand];
     let search = w.search.arm_mut(arm_of(hand));
     let mut skipped = None;
     let mut command = STOP;
-    while let Some(next) = search.next_pose() {
+    if other_near {
+        // The other hand is within this hand's skin range (the arms'
+        // regions meet, or it is pushing nearby): hold still and let it
+        // move on rather than sweep into it; after `sweep_stall_s` the
+        // stall rule gives the waypoint up.
+        *stalled_s += dt_s;
+        if *stalled_s > stall_limit_s {
+            if let Some(next) = search.next_pose() {
+                skipped = Some(next.translation.vector);
+            }
+            search.advance();
+            *best_m = f64::INFINITY;
+            *stalled_s = 0.0;
+        }
+    }
+    while let Some(next) = search.next_pose().filter(|_| !other_near) {
         let target = robot_pose(&next);
         let d = crate::skills::distance_m(&pose, &target);
         if d < skills.waypoint_tolerance_m {

@@ -110,6 +110,9 @@ pub struct MissionWorld {
     /// When each sweeping hand last re-planned over a marked object it
     /// pressed (observation time, s).
     pub last_pass_over_s: PerHand<f64>,
+    /// Whether each hand's skin felt the other hand this cycle (those
+    /// points are left out of its contacts).
+    pub other_hand_near: PerHand<bool>,
     /// Every contact, in the order met.
     pub contacts: Vec<ContactState>,
     /// The mission's verdict, once a node or the runtime gave it.
