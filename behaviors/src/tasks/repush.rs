@@ -64,6 +64,9 @@ impl StatefulAction for Repush {
             return Ok(NodeStatus::Failure);
         }
         let (Some(planner), Some(last)) = (c.repush.as_mut(), c.pushes.last()) else {
+            w.note(format!(
+                "re-push of contact {id}: no re-push planner or no push yet"
+            ));
             return Ok(NodeStatus::Failure);
         };
         let normal = Unit::new_normalize(-last.direction);
@@ -76,7 +79,14 @@ impl StatefulAction for Repush {
         let allowed = Some([region.min_xy_m, region.max_xy_m]);
         let plan = match planner.next(&here, &centre, &regions, allowed) {
             Ok(RepushOutcome::Planned(plan)) => plan,
-            _ => return Ok(NodeStatus::Failure),
+            other => {
+                let why = match other {
+                    Ok(o) => format!("{o:?}"),
+                    Err(e) => e.to_string(),
+                };
+                w.note(format!("re-push of contact {id}: none planned ({why})"));
+                return Ok(NodeStatus::Failure);
+            }
         };
         let waypoints: Vec<Isometry3<f64>> = plan
             .reposition_m
