@@ -78,6 +78,8 @@ pub struct ContactState {
     pub verification_attempts: u32,
     /// Whether the end-of-search revisit has already taken it up.
     pub revisited: bool,
+    /// How often a sweep met it again and took it up (undecided).
+    pub taken_up: u32,
 }
 
 /// Contact points a centre estimate is made from (the newest).
@@ -104,6 +106,7 @@ impl ContactState {
             marks: Vec::new(),
             verification_attempts: 0,
             revisited: false,
+            taken_up: 0,
         }
     }
 

@@ -82,12 +82,18 @@ impl MissionWorld {
     /// verification never classified it, or named the target before the
     /// grasp failed (at most `runtime.max_verification_attempts` tries); or,
     /// not taken for the target and never verified, below tau_cls with
-    /// pushes left (at most 1 + `max_repushes` in all).
+    /// pushes left (at most 1 + `max_repushes` in all); and taken up again
+    /// fewer than `max_repushes` times.
     pub fn is_unfinished(&self, id: u32) -> bool {
         let Some(c) = self.contact(id) else {
             return false;
         };
         let rt = &self.spec.runtime;
+        // Taken up again at most `max_repushes` times (a contact whose push
+        // is refused each time, e.g. at the table's edge, is not met forever).
+        if c.taken_up >= rt.max_repushes.max(1) {
+            return false;
+        }
         let verdict = c.verification_belief().ok().flatten();
         if c.taken_as_target {
             // Verification never classified it, or named the target and the

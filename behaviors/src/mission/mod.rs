@@ -35,7 +35,7 @@ pub use report::{
 pub use report_builder::{class_name, policy_name};
 pub use runtime::Mission;
 pub use runtime_config::RuntimeConfig;
-pub use safety::{check_limits, Peaks};
+pub use safety::{check_limits, inside_workspace, Peaks};
 pub use skin_baseline::SkinBaseline;
 pub use spec::{MissionSpec, SafetyLimits};
 pub use world::{

@@ -69,3 +69,36 @@ pub fn check_limits(
     }
     crossed
 }
+
+/// Whether a hand centre at `p_m` stays at least `margin_m` inside the
+/// workspace box of `limits`: skills plan their motions (a push's end) to
+/// stay in, rather than leave the box and have the mission aborted.
+pub fn inside_workspace(p_m: &nalgebra::Point3<f64>, limits: &SafetyLimits, margin_m: f64) -> bool {
+    (0..3).all(|a| {
+        p_m[a] >= limits.workspace_min_m[a] + margin_m
+            && p_m[a] <= limits.workspace_max_m[a] - margin_m
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point3;
+
+    #[test]
+    fn a_push_ending_past_the_front_edge_is_outside() {
+        let limits = SafetyLimits::default();
+        assert!(inside_workspace(&Point3::new(0.1, 0.0, 0.2), &limits, 0.02));
+        // 5 cm along -x from x = 0.02 ends at -0.03, 2 cm short of the box.
+        assert!(!inside_workspace(
+            &Point3::new(-0.03, 0.0, 0.2),
+            &limits,
+            0.03
+        ));
+        assert!(!inside_workspace(
+            &Point3::new(0.1, 0.54, 0.2),
+            &limits,
+            0.02
+        ));
+    }
+}

@@ -297,6 +297,7 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
                     c.encounter_m = fresh;
                     c.approach_direction = approach;
                     c.hand = hand;
+                    c.taken_up += 1;
                 }
                 id
             }

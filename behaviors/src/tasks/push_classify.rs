@@ -2,7 +2,10 @@
 
 use handsight_planning::{plan_push, HandShape, RepushPlanner};
 
-use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
+use crate::mission::{arm_of, inside_workspace, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
+
+/// How far inside the workspace box a push must end, m.
+pub const WORKSPACE_MARGIN_M: f64 = 0.03;
 use crate::skills::PushSkill;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -17,7 +20,9 @@ use super::task_context::{contact_port, hand_port, need, read_contact, read_hand
 ///
 /// - SUCCESS: the push was classified; the contact's belief is updated.
 /// - FAILURE: no push direction (eq. 3 degenerate and no approach
-///   direction), the push timed out, or it was too short for one window.
+///   direction), the push would end within 3 cm of the workspace box's
+///   edge or past it, the push timed out, or it was too short for one
+///   window.
 /// - RUNNING: pushing.
 /// - halted: the hand stops (zero twist) where it is.
 ///
@@ -46,6 +51,7 @@ impl StatefulAction for PushClassify {
         let planning = w.spec.planning.clone();
         let control = w.spec.control.push.clone();
         let skills = w.spec.runtime.skills.clone();
+        let limits = w.spec.limits.clone();
         let Some(c) = w.contact_mut(id) else {
             return Err(NodeError::new(format!("PushClassify: no contact {id}")));
         };
@@ -64,6 +70,20 @@ impl StatefulAction for PushClassify {
             &planning.push,
         ) else {
             return Ok(NodeStatus::Failure);
+        };
+        // A push whose hand would end outside the workspace box (an object
+        // met at the table's edge, pushed off it) is not made: the safety
+        // layer would abort the mission.
+        if !inside_workspace(&plan.end_m, &limits, WORKSPACE_MARGIN_M) {
+            let end = plan.end_m;
+            w.note(format!(
+                "push of contact {id} not made: it would end at {:?}, outside the workspace box",
+                [end.x, end.y, end.z]
+            ));
+            return Ok(NodeStatus::Failure);
+        }
+        let Some(c) = w.contact_mut(id) else {
+            return Err(NodeError::new(format!("PushClassify: no contact {id}")));
         };
         c.repush = RepushPlanner::new(
             &plan,
