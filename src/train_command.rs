@@ -247,7 +247,7 @@ fn model_card(f: &CardFacts<'_>) -> String {
          used in training or early stopping.\n\n\
          ## Training\n\n\
          Architecture: `[learned]` of `{perception}`. Seed {seed}; AdamW lr \
-         {lr}, weight decay {wd}, batch {batch}, at most {max_epochs} epochs, \
+         {lr}{schedule}, weight decay {wd}, batch {batch}, at most {max_epochs} epochs, \
          patience {patience}; loss {lo} CE_obj + {lw} CE_w. Best epoch \
          {best} of {run} run. Reading the data took {load:.0} s, training \
          {train:.0} s wall time on the shared 2-core machine.\n\n\
@@ -267,6 +267,10 @@ fn model_card(f: &CardFacts<'_>) -> String {
         perception = f.file.perception.display(),
         seed = t.seed,
         lr = t.learning_rate,
+        schedule = t
+            .final_learning_rate
+            .map(|end| format!(" falling along a cosine to {end} at the last epoch"))
+            .unwrap_or_default(),
         wd = t.weight_decay,
         batch = t.batch_size,
         max_epochs = t.max_epochs,

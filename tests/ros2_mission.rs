@@ -52,10 +52,17 @@ fn untrained_model(dir: &Path) {
         translation_min_m: [0.0, -0.4, 0.0],
         translation_max_m: [0.6, 0.4, 0.3],
     };
-    LearnedClassifier::new(LearnedConfig::default(), stats, 1)
+    let mut model = LearnedClassifier::new(LearnedConfig::default(), stats, 1).unwrap();
+    // Trained (here: seeded) on the representation the missions use.
+    model.set_representation(
+        handsight_perception::PerceptionConfig::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/configs/perception.toml"
+        )))
         .unwrap()
-        .save(dir)
-        .unwrap();
+        .representation,
+    );
+    model.save(dir).unwrap();
 }
 
 /// The demo mission with absolute paths, the given model, its own domain

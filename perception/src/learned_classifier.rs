@@ -31,10 +31,9 @@ pub type WindowLogits = (Vec<f32>, Vec<f32>);
 struct ArchitectureFile {
     format: String,
     architecture: LearnedConfig,
-    /// The representation the model was trained on (files written before
-    /// it was recorded hold the default, world-frame points, which is what
-    /// they were trained on).
-    #[serde(default)]
+    /// The representation the model was trained on (a file written before
+    /// it was recorded was trained on world-frame points).
+    #[serde(default = "legacy_representation")]
     representation: RepresentationConfig,
 }
 
@@ -269,6 +268,14 @@ impl ObjectClassifier for LearnedClassifier {
             .into_iter()
             .map(|(o, w)| Posterior::from_logits(&o, &w))
             .collect()
+    }
+}
+
+/// What a model file without a `representation` was trained on.
+fn legacy_representation() -> RepresentationConfig {
+    RepresentationConfig {
+        points_relative_to_hand: false,
+        ..RepresentationConfig::default()
     }
 }
 

@@ -85,6 +85,17 @@ impl NormalisationStats {
             point_min = [0.0; POINT_FEATURES];
             point_max = [1.0; POINT_FEATURES];
         }
+        // An axis the training data barely varies (the hand's height on a
+        // sweep) is widened round its centre: min-max over a few mm would
+        // turn a pose 2 cm off that height into tens of normalised units.
+        for c in 0..3 {
+            let (lo, hi) = (translation_min_m[c], translation_max_m[c]);
+            if hi - lo < MIN_TRANSLATION_RANGE_M {
+                let centre = 0.5 * (lo + hi);
+                translation_min_m[c] = centre - 0.5 * MIN_TRANSLATION_RANGE_M;
+                translation_max_m[c] = centre + 0.5 * MIN_TRANSLATION_RANGE_M;
+            }
+        }
         let (skin_wrench_mean, skin_wrench_std) = skin.mean_std();
         let (wrist_wrench_mean, wrist_wrench_std) = wrist.mean_std();
         Ok(Self {
@@ -193,6 +204,9 @@ fn spread(s: f64) -> f64 {
     }
 }
 
+/// The narrowest min-max range of a pose translation axis, m.
+pub const MIN_TRANSLATION_RANGE_M: f64 = 0.2;
+
 fn min_max(v: f32, lo: f64, hi: f64) -> f32 {
     ((v as f64 - lo) / spread(hi - lo)) as f32
 }
@@ -279,8 +293,14 @@ mod tests {
         assert_eq!(n.point_cloud[2 * 6], 0.0, "inactive points are zero");
         assert!((n.skin_wrenches[0] + 1.0).abs() < 1e-6);
         assert!((n.skin_wrenches[12] - 1.0).abs() < 1e-6);
-        assert_eq!(&n.pose[..7], &[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0]);
+        // x spans 1 m and z 2 m: min-max. y never varies (1.0 in both
+        // frames): widened to MIN_TRANSLATION_RANGE_M round it, so it
+        // normalises to the middle, 0.5.
+        assert_eq!(s.translation_min_m[1], 1.0 - 0.5 * MIN_TRANSLATION_RANGE_M);
+        assert_eq!(s.translation_max_m[1], 1.0 + 0.5 * MIN_TRANSLATION_RANGE_M);
+        assert_eq!(&n.pose[..7], &[0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 1.0]);
         assert_eq!(n.pose[9], 1.0);
+        assert_eq!(n.pose[8], 0.5);
         let dir = std::env::temp_dir().join(format!("hs-norm-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("normalisation.json");

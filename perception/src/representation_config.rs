@@ -26,9 +26,14 @@ pub struct RepresentationConfig {
     /// so that an object's shape does not depend on where it stands (the
     /// pose modality still carries the position). The map's cloud
     /// ([`crate::tactile_point_cloud`]) is always in the world. A model is
-    /// trained and used with one setting (its card says which).
-    #[serde(default)]
+    /// trained and used with one setting (its `classifier.json` records
+    /// it). Default: true.
+    #[serde(default = "default_points_relative_to_hand")]
     pub points_relative_to_hand: bool,
+}
+
+fn default_points_relative_to_hand() -> bool {
+    true
 }
 
 impl Default for RepresentationConfig {
@@ -38,7 +43,7 @@ impl Default for RepresentationConfig {
             force_full_scale_n: 5.0,
             proximity_gain_n: 1.0,
             force_gain: 1.0,
-            points_relative_to_hand: false,
+            points_relative_to_hand: true,
         }
     }
 }
@@ -97,7 +102,7 @@ impl Default for ContactConfig {
         Self {
             force_threshold_n: 0.1,
             proximity_threshold: 0.6,
-            encounter_cells: 3,
+            encounter_cells: 1,
             min_contact_height_m: default_min_contact_height_m(),
         }
     }

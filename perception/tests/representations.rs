@@ -147,7 +147,7 @@ fn contacts_normal_and_object_centre() {
     h.skin.cells[32].distance_m = Some(0.01);
     let set = detect_contacts(&h, &contact, &representation).unwrap();
     assert_eq!(set.cells, vec![0, 1, 2, 3, 32]);
-    assert!(set.object_encountered(&contact), "5 > 3 cells");
+    assert!(set.object_encountered(&contact), "5 > 1 cells");
     // The same hand at the table: contact points below min_contact_height_m
     // (1 cm) are the table and are left out. Hand z is world z here, and no
     // point is more than 4.5 cm above the hand origin.
@@ -164,8 +164,13 @@ fn contacts_normal_and_object_centre() {
     let e = bad.validate().unwrap_err().to_string();
     assert!(e.contains("contact.min_contact_height_m"), "{e}");
     let mut fewer = set.clone();
-    fewer.cells.truncate(3);
-    assert!(!fewer.object_encountered(&contact));
+    fewer.cells.truncate(2);
+    assert!(fewer.object_encountered(&contact), "2 > 1 cells");
+    fewer.cells.truncate(1);
+    assert!(
+        !fewer.object_encountered(&contact),
+        "1 cell is not more than 1"
+    );
     // Mean contact point by hand, in the hand frame then the world.
     let x0 = h.skin.cells[0].pose_in_hand.translation.vector.x;
     let xs = [x0, x0 + 0.02, x0 + 0.04, x0 + 0.06];
@@ -210,7 +215,12 @@ fn contacts_normal_and_object_centre() {
 
 #[test]
 fn frame_features_layout_and_bad_frames() {
-    let config = RepresentationConfig::default();
+    // World-frame points first; hand-relative ones (the default) are
+    // checked against them below.
+    let config = RepresentationConfig {
+        points_relative_to_hand: false,
+        ..RepresentationConfig::default()
+    };
     let mut left = hand();
     left.skin.cells[5].proximity_raw = 0.4;
     left.skin.cells[5].forces_n = [0.5, 0.5, 0.0];

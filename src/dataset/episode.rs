@@ -384,11 +384,14 @@ pub fn run_episode(
 }
 
 fn sweep_z(configs: &Configs) -> f64 {
-    // Hand origin above the table: the simulated hand's vertical half
-    // extent (its finger axis) plus the sweep clearance of the zig-zag.
-    handsight_robot::SkinLayout::tomm_hand()
-        .hand_half_extents_m
-        .x
+    // Hand origin above the table at the zig-zag's lane height, as the
+    // mission's planner puts it: the planning hand box's vertical half
+    // extent plus the sweep clearance (the planner's box is taller than
+    // the simulated hand, so the hand's bottom is higher than the
+    // clearance; the data must see the hand where the mission holds it).
+    HandShape::from_config(&configs.planning.hand)
+        .half_extents_m
+        .z
         + configs.planning.zigzag.sweep_clearance_m
 }
 
@@ -482,7 +485,12 @@ fn bimanual_squeeze(d: &mut Driver<'_>, scenario: &Scenario) -> anyhow::Result<(
     let half_thickness = handsight_robot::SkinLayout::tomm_hand()
         .hand_half_extents_m
         .z;
-    let z = sweep_z(d.configs).max(0.5 * height);
+    // The height the mission's grasp synthesis gives: the object's middle,
+    // raised so the planner's hand box clears the table.
+    let planning = &d.configs.planning;
+    let z = (0.5 * height).max(
+        HandShape::from_config(&planning.hand).half_extents_m.z + planning.grasp.table_clearance_m,
+    );
     let high_z = height + sweep_z(d.configs) + 0.05;
     let targets = PerHand::from_fn(|h| {
         let s = if h == Hand::Left { 1.0 } else { -1.0 };

@@ -173,10 +173,17 @@ fn saved_model(dir: &Path, frames: &[Observation], config: &PerceptionConfig) ->
         .map(|w| Window::from_frames(w, mask, Availability::all()).unwrap())
         .collect();
     let stats = NormalisationStats::fit(&windows).unwrap();
-    LearnedClassifier::new(LearnedConfig::default(), stats, 11)
+    let mut model = LearnedClassifier::new(LearnedConfig::default(), stats, 11).unwrap();
+    // Trained (here: seeded) on the representation the missions use.
+    model.set_representation(
+        handsight_perception::PerceptionConfig::load(std::path::Path::new(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/configs/perception.toml"
+        )))
         .unwrap()
-        .save(dir)
-        .unwrap();
+        .representation,
+    );
+    model.save(dir).unwrap();
     LearnedClassifier::load(dir).unwrap()
 }
 
