@@ -149,35 +149,29 @@ fn each_safety_limit_aborts_with_a_reason_naming_it() {
 fn a_bad_tree_or_config_is_an_error_naming_it() {
     let config = sim_config(1);
     let scene = scene(LONE_CAN, &config);
+    // The error a spec is refused with.
+    let refused = |s| {
+        Mission::new(
+            s,
+            SimRobot::new(config.clone(), &scene).unwrap(),
+            perfect(1),
+        )
+        .err()
+        .unwrap()
+        .to_string()
+    };
     let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
     s.tree_path = configs().join("trees/no_such_tree.xml");
-    let e = Mission::new(
-        s,
-        SimRobot::new(config.clone(), &scene).unwrap(),
-        perfect(1),
-    )
-    .err()
-    .unwrap()
-    .to_string();
+    let e = refused(s);
     assert!(e.contains("no_such_tree.xml"), "{e}");
     let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
     s.runtime.skills.sweep_speed_m_per_s = -1.0;
-    let e = Mission::new(
-        s,
-        SimRobot::new(config.clone(), &scene).unwrap(),
-        perfect(1),
-    )
-    .err()
-    .unwrap()
-    .to_string();
+    let e = refused(s);
     assert!(e.contains("runtime.skills.sweep_speed_m_per_s"), "{e}");
     // A skill guard at or above its safety limit would leave the safety
     // layer to stop every hard press.
     let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
     s.runtime.skills.guard_skin_cell_force_n = s.limits.max_skin_cell_force_n;
-    let e = Mission::new(s, SimRobot::new(config, &scene).unwrap(), perfect(1))
-        .err()
-        .unwrap()
-        .to_string();
+    let e = refused(s);
     assert!(e.contains("runtime.skills.guard_skin_cell_force_n"), "{e}");
 }
