@@ -1,13 +1,14 @@
 //! One window's inference through the learned classifier (both heads), on
-//! one core: the default architecture, T = 100 frames, all five modalities;
-//! and one training step at batch 32.
+//! one core: the architecture of `configs/perception.toml` (what the mission
+//! loads), T = 100 frames, all five modalities; and one training step at
+//! batch 32.
 //! Run: `cargo bench -p handsight-perception --bench inference -- --warm-up-time 1 --measurement-time 3`.
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use handsight_perception::{
     train, AugmentationConfig, Availability, Example, FrameFeatures, Label, LearnedClassifier,
-    LearnedConfig, NormalisationStats, ObjectClassifier, TrainingConfig, WeightClass, Window,
-    CELLS,
+    LearnedConfig, NormalisationStats, ObjectClassifier, PerceptionConfig, TrainingConfig,
+    WeightClass, Window, CELLS,
 };
 
 fn window(frames: usize) -> Window {
@@ -33,8 +34,16 @@ fn window(frames: usize) -> Window {
     Window::from_frames(&out, mask, Availability::all()).expect("valid window")
 }
 
+/// The `[learned]` architecture the mission and the committed model use.
+fn committed_architecture() -> LearnedConfig {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../configs/perception.toml");
+    PerceptionConfig::load(&path)
+        .unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+        .learned
+}
+
 fn inference(c: &mut Criterion) {
-    let config = LearnedConfig::default();
+    let config = committed_architecture();
     let w = window(config.window_frames);
     let stats = NormalisationStats::fit([&w]).expect("stats");
     let mut model = LearnedClassifier::new(config, stats, 0).expect("model");
@@ -46,9 +55,9 @@ fn inference(c: &mut Criterion) {
 
 /// One training epoch of one AdamW step on 32 windows (augmented), plus the
 /// statistics fit and a one-window validation: the cost of a step at the
-/// default architecture, for planning training runs.
+/// committed architecture, for planning training runs.
 fn training_step(c: &mut Criterion) {
-    let config = LearnedConfig::default();
+    let config = committed_architecture();
     let examples: Vec<Example> = (0..33)
         .map(|i| Example {
             window: window(config.window_frames),

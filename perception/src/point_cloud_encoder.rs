@@ -36,6 +36,7 @@ impl PointCloudEncoder {
     /// is `(B, N)` with 1 for active points; every row of `mask` must have
     /// an active point.
     pub fn forward(&self, points: &Tensor, mask: &Tensor) -> Result<Tensor> {
+        let (points, mask) = drop_points_inactive_in_every_row(points, mask)?;
         let (b, tp, n, f) = points.dims4()?;
         let points = points.reshape((b, tp * n, f))?;
         let xyz = points.narrow(2, 0, 3)?;
@@ -61,4 +62,22 @@ impl PointCloudEncoder {
         let mean = masked.sum(1)?.broadcast_div(&count)?;
         self.output.forward(&Tensor::cat(&[max, mean], D::Minus1)?)
     }
+}
+
+/// Leaves out the points that are inactive in every row of the batch (the
+/// idle hand's 44 points of a single-hand window): masked points add zero to
+/// the sum and, every feature being >= 0 after the ReLU, nothing to the
+/// maximum, so the output is the same without their work.
+fn drop_points_inactive_in_every_row(points: &Tensor, mask: &Tensor) -> Result<(Tensor, Tensor)> {
+    let active_in_any_row = mask.max(0)?.to_vec1::<f32>()?;
+    let keep: Vec<u32> = (0u32..)
+        .zip(&active_in_any_row)
+        .filter(|(_, active)| **active > 0.0)
+        .map(|(i, _)| i)
+        .collect();
+    if keep.is_empty() || keep.len() == active_in_any_row.len() {
+        return Ok((points.clone(), mask.clone()));
+    }
+    let keep = Tensor::new(keep.as_slice(), points.device())?;
+    Ok((points.index_select(&keep, 2)?, mask.index_select(&keep, 1)?))
 }

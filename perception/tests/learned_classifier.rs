@@ -258,3 +258,43 @@ fn a_missing_modality_is_allowed_and_masked_out() {
     let (o, w) = model.logits(&[&c]).unwrap().remove(0);
     assert!(o.iter().chain(&w).all(|v| v.is_finite()));
 }
+
+/// The point-cloud encoder leaves out points inactive in every window of a
+/// batch (the idle hand of single-hand windows). A left-hand and a
+/// right-hand window classified together (nothing left out) and each alone
+/// (the other hand's points left out) give the same logits.
+#[test]
+fn leaving_out_the_idle_hands_points_does_not_change_the_logits() {
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let one_hand = |right: bool, rng: &mut ChaCha8Rng| {
+        let frames: Vec<FrameFeatures> = (0..20)
+            .map(|_| {
+                let mut f = FrameFeatures::default();
+                let cells = if right { 44..88 } else { 0..44 };
+                for c in cells {
+                    f.point_cloud[c] = std::array::from_fn(|_| rng.random::<f32>());
+                    f.raw_skin[CELLS + c] = rng.random::<f32>();
+                }
+                f.pose = [0.3, 0.1, 0.2, 0.0, 0.0, 0.0, 1.0];
+                f
+            })
+            .collect();
+        let mut mask = [false; CELLS];
+        mask[if right { 44..88 } else { 0..44 }].fill(true);
+        Window::from_frames(&frames, mask, Availability::all()).unwrap()
+    };
+    let left = one_hand(false, &mut rng);
+    let right = one_hand(true, &mut rng);
+    let stats = NormalisationStats::fit([&left, &right]).unwrap();
+    let model = LearnedClassifier::new(tiny(), stats, 5).unwrap();
+    let together = model.logits(&[&left, &right]).unwrap();
+    let alone = [
+        model.logits(&[&left]).unwrap(),
+        model.logits(&[&right]).unwrap(),
+    ];
+    for (t, a) in together.iter().zip(alone.iter().map(|v| &v[0])) {
+        for (x, y) in t.0.iter().chain(&t.1).zip(a.0.iter().chain(&a.1)) {
+            assert!((x - y).abs() <= 1e-5 * (1.0 + x.abs()), "{x} vs {y}");
+        }
+    }
+}
