@@ -83,100 +83,135 @@ impl Default for RuntimeConfig {
 impl RuntimeConfig {
     /// Checks every field against its allowed range; the error names it.
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.rate_hz.is_finite() && self.rate_hz > 0.0 && self.rate_hz <= 1000.0) {
-            return Err(format!(
-                "runtime.rate_hz = {}: must be in (0, 1000]",
-                self.rate_hz
-            ));
+        // (field, value, low, low allowed, high): every real field's range.
+        let reals = [
+            ("rate_hz", self.rate_hz, 0.0, false, 1000.0),
+            (
+                "confidence_threshold",
+                self.confidence_threshold,
+                0.0,
+                false,
+                1.0,
+            ),
+            (
+                "table_contact_band_m",
+                self.table_contact_band_m,
+                0.0,
+                true,
+                0.1,
+            ),
+            (
+                "encounter_force_n",
+                self.encounter_force_n,
+                0.0,
+                false,
+                20.0,
+            ),
+            (
+                "encounter_persist_s",
+                self.encounter_persist_s,
+                0.0,
+                true,
+                10.0,
+            ),
+            (
+                "skin_baseline_tau_s",
+                self.skin_baseline_tau_s,
+                0.0,
+                false,
+                3600.0,
+            ),
+            (
+                "same_object_radius_m",
+                self.same_object_radius_m,
+                0.0,
+                true,
+                0.5,
+            ),
+            (
+                "min_revisit_probability",
+                self.min_revisit_probability,
+                0.0,
+                true,
+                1.0,
+            ),
+            (
+                "other_hand_margin_m",
+                self.other_hand_margin_m,
+                0.0,
+                true,
+                0.1,
+            ),
+        ];
+        for (field, v, low, low_allowed, high) in reals {
+            let above_low = if low_allowed { v >= low } else { v > low };
+            if !(v.is_finite() && above_low && v <= high) {
+                let open = if low_allowed { '[' } else { '(' };
+                return Err(format!(
+                    "runtime.{field} = {v}: must be in {open}{low}, {high}]"
+                ));
+            }
         }
-        if !(self.confidence_threshold.is_finite()
-            && self.confidence_threshold > 0.0
-            && self.confidence_threshold <= 1.0)
-        {
-            return Err(format!(
-                "runtime.confidence_threshold = {}: must be in (0, 1]",
-                self.confidence_threshold
-            ));
-        }
-        if self.max_repushes > 10 {
-            return Err(format!(
-                "runtime.max_repushes = {}: must be in 0..=10",
-                self.max_repushes
-            ));
-        }
-        if self.map_period_cycles == 0 {
-            return Err("runtime.map_period_cycles = 0: must be >= 1".to_string());
-        }
-        if !(self.table_contact_band_m.is_finite()
-            && (0.0..=0.1).contains(&self.table_contact_band_m))
-        {
-            return Err(format!(
-                "runtime.table_contact_band_m = {}: must be in [0, 0.1]",
-                self.table_contact_band_m
-            ));
-        }
-        if !(self.encounter_force_n.is_finite()
-            && self.encounter_force_n > 0.0
-            && self.encounter_force_n <= 20.0)
-        {
-            return Err(format!(
-                "runtime.encounter_force_n = {}: must be in (0, 20]",
-                self.encounter_force_n
-            ));
-        }
-        if !(self.encounter_persist_s.is_finite()
-            && (0.0..=10.0).contains(&self.encounter_persist_s))
-        {
-            return Err(format!(
-                "runtime.encounter_persist_s = {}: must be in [0, 10]",
-                self.encounter_persist_s
-            ));
-        }
-        if !(self.skin_baseline_tau_s.is_finite()
-            && self.skin_baseline_tau_s > 0.0
-            && self.skin_baseline_tau_s <= 3600.0)
-        {
-            return Err(format!(
-                "runtime.skin_baseline_tau_s = {}: must be in (0, 3600]",
-                self.skin_baseline_tau_s
-            ));
-        }
-        if !(self.same_object_radius_m.is_finite()
-            && (0.0..=0.5).contains(&self.same_object_radius_m))
-        {
-            return Err(format!(
-                "runtime.same_object_radius_m = {}: must be in [0, 0.5]",
-                self.same_object_radius_m
-            ));
-        }
-        if !(1..=10).contains(&self.max_verification_attempts) {
-            return Err(format!(
-                "runtime.max_verification_attempts = {}: must be in 1..=10",
-                self.max_verification_attempts
-            ));
-        }
-        if self.max_revisits > 20 {
-            return Err(format!(
-                "runtime.max_revisits = {}: must be in 0..=20",
-                self.max_revisits
-            ));
-        }
-        if !(self.min_revisit_probability.is_finite()
-            && (0.0..=1.0).contains(&self.min_revisit_probability))
-        {
-            return Err(format!(
-                "runtime.min_revisit_probability = {}: must be in [0, 1]",
-                self.min_revisit_probability
-            ));
-        }
-        if !(self.other_hand_margin_m.is_finite()
-            && (0.0..=0.1).contains(&self.other_hand_margin_m))
-        {
-            return Err(format!(
-                "runtime.other_hand_margin_m = {}: must be in [0, 0.1]",
-                self.other_hand_margin_m
-            ));
+        // (field, value, low, high): the counts.
+        let counts = [
+            ("max_repushes", self.max_repushes, 0, 10),
+            ("map_period_cycles", self.map_period_cycles, 1, u32::MAX),
+            (
+                "max_verification_attempts",
+                self.max_verification_attempts,
+                1,
+                10,
+            ),
+            ("max_revisits", self.max_revisits, 0, 20),
+        ];
+        for (field, v, low, high) in counts {
+            if !(low..=high).contains(&v) {
+                return Err(if high == u32::MAX {
+                    format!("runtime.{field} = {v}: must be >= {low}")
+                } else {
+                    format!("runtime.{field} = {v}: must be in {low}..={high}")
+                });
+            }
         }
         self.skills.validate().map_err(|e| e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::RuntimeConfig;
+
+    #[test]
+    fn a_bad_field_is_named_with_its_range() {
+        assert_eq!(RuntimeConfig::default().validate(), Ok(()));
+        let bad = |change: fn(&mut RuntimeConfig)| {
+            let mut c = RuntimeConfig::default();
+            change(&mut c);
+            c.validate().unwrap_err()
+        };
+        assert_eq!(
+            bad(|c| c.rate_hz = 0.0),
+            "runtime.rate_hz = 0: must be in (0, 1000]"
+        );
+        assert_eq!(
+            bad(|c| c.table_contact_band_m = -0.01),
+            "runtime.table_contact_band_m = -0.01: must be in [0, 0.1]"
+        );
+        assert_eq!(
+            bad(|c| c.encounter_persist_s = f64::NAN),
+            "runtime.encounter_persist_s = NaN: must be in [0, 10]"
+        );
+        assert_eq!(
+            bad(|c| c.max_repushes = 11),
+            "runtime.max_repushes = 11: must be in 0..=10"
+        );
+        assert_eq!(
+            bad(|c| c.map_period_cycles = 0),
+            "runtime.map_period_cycles = 0: must be >= 1"
+        );
+        assert_eq!(
+            bad(|c| c.max_verification_attempts = 0),
+            "runtime.max_verification_attempts = 0: must be in 1..=10"
+        );
     }
 }
