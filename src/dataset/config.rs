@@ -9,6 +9,27 @@ use serde::{Deserialize, Serialize};
 /// A half-open range of recording seeds, `[first, end)`.
 pub type SeedRange = [u64; 2];
 
+/// A split's seeds: one range, `[0, 1281]`, or several,
+/// `[[0, 1281], [1525, 2806]]` (a split grown after the others were made).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum SeedRanges {
+    /// One range.
+    One(SeedRange),
+    /// Several ranges.
+    Many(Vec<SeedRange>),
+}
+
+impl SeedRanges {
+    /// The ranges, in the order given.
+    pub fn ranges(&self) -> &[SeedRange] {
+        match self {
+            Self::One(r) => std::slice::from_ref(r),
+            Self::Many(v) => v,
+        }
+    }
+}
+
 /// The data set to generate.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -30,11 +51,11 @@ pub struct DatasetConfig {
     /// weight variant of each object is one category, and so is "negative".
     pub objects: Vec<String>,
     /// Training recordings' seeds.
-    pub train_seeds: SeedRange,
+    pub train_seeds: SeedRanges,
     /// Validation recordings' seeds.
-    pub validation_seeds: SeedRange,
+    pub validation_seeds: SeedRanges,
     /// Test recordings' seeds (never used in training).
-    pub test_seeds: SeedRange,
+    pub test_seeds: SeedRanges,
     /// Re-pushes after the first push of each object recording.
     pub repushes: usize,
     /// Whether each object recording ends with a bimanual squeeze.
@@ -72,9 +93,9 @@ impl Default for DatasetConfig {
             planning: PathBuf::from("configs/planning.toml"),
             control: PathBuf::from("configs/control.toml"),
             objects: Vec::new(),
-            train_seeds: [0, 549],
-            validation_seeds: [549, 610],
-            test_seeds: [610, 732],
+            train_seeds: SeedRanges::One([0, 549]),
+            validation_seeds: SeedRanges::One([549, 610]),
+            test_seeds: SeedRanges::One([610, 732]),
             repushes: 2,
             squeeze: true,
             sweep_speed_m_per_s: 0.05,
@@ -127,14 +148,21 @@ impl DatasetConfig {
 
     /// Checks every field, naming the bad one and its range.
     pub fn validate(&self) -> anyhow::Result<()> {
-        let ranges = [
-            ("train_seeds", self.train_seeds),
-            ("validation_seeds", self.validation_seeds),
-            ("test_seeds", self.test_seeds),
+        let splits = [
+            ("train_seeds", &self.train_seeds),
+            ("validation_seeds", &self.validation_seeds),
+            ("test_seeds", &self.test_seeds),
         ];
-        for (name, [a, b]) in ranges {
+        let mut ranges = Vec::new();
+        for (name, seeds) in splits {
+            if seeds.ranges().is_empty() {
+                bail!("{name} is []: must name at least one range [first, end)");
+            }
+            ranges.extend(seeds.ranges().iter().map(|r| (name, *r)));
+        }
+        for (name, [a, b]) in &ranges {
             if a >= b {
-                bail!("{name} is [{a}, {b}): must be a non-empty half-open range [first, end)");
+                bail!("{name} has [{a}, {b}): must be a non-empty half-open range [first, end)");
             }
         }
         for (i, (na, [a0, a1])) in ranges.iter().enumerate() {
@@ -188,13 +216,65 @@ impl DatasetConfig {
     /// Every seed with its split, train first.
     pub fn seeds(&self) -> Vec<(u64, Split)> {
         let mut all = Vec::new();
-        for (split, [a, b]) in [
-            (Split::Train, self.train_seeds),
-            (Split::Validation, self.validation_seeds),
-            (Split::Test, self.test_seeds),
+        for (split, seeds) in [
+            (Split::Train, &self.train_seeds),
+            (Split::Validation, &self.validation_seeds),
+            (Split::Test, &self.test_seeds),
         ] {
-            all.extend((a..b).map(|s| (s, split)));
+            for &[a, b] in seeds.ranges() {
+                all.extend((a..b).map(|s| (s, split)));
+            }
         }
         all
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{DatasetConfig, SeedRanges, Split};
+
+    fn parse(text: &str) -> anyhow::Result<DatasetConfig> {
+        let config: DatasetConfig = toml::from_str(text)?;
+        config.validate()?;
+        Ok(config)
+    }
+
+    #[test]
+    fn a_split_takes_one_range_or_several() {
+        let c = parse(
+            "train_seeds = [[0, 3], [7, 9]]\nvalidation_seeds = [3, 5]\ntest_seeds = [5, 7]\n",
+        )
+        .unwrap();
+        assert_eq!(c.train_seeds, SeedRanges::Many(vec![[0, 3], [7, 9]]));
+        let train: Vec<u64> = c
+            .seeds()
+            .into_iter()
+            .filter(|(_, split)| *split == Split::Train)
+            .map(|(seed, _)| seed)
+            .collect();
+        assert_eq!(train, [0, 1, 2, 7, 8]);
+        assert_eq!(c.seeds().len(), 9);
+    }
+
+    #[test]
+    fn overlapping_or_empty_ranges_are_named() {
+        let err = parse(
+            "train_seeds = [[0, 3], [2, 9]]\nvalidation_seeds = [10, 12]\ntest_seeds = [12, 14]\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            err.contains("train_seeds [0, 3) and train_seeds [2, 9) overlap"),
+            "{err}"
+        );
+        let err = parse("train_seeds = []\nvalidation_seeds = [10, 12]\ntest_seeds = [12, 14]\n")
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("train_seeds is []"), "{err}");
+        let err =
+            parse("train_seeds = [[4, 4]]\nvalidation_seeds = [10, 12]\ntest_seeds = [12, 14]\n")
+                .unwrap_err()
+                .to_string();
+        assert!(err.contains("train_seeds has [4, 4)"), "{err}");
     }
 }
