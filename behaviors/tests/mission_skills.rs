@@ -37,6 +37,32 @@ fn yaw(rad: f64) -> UnitQuaternion<f64> {
 
 /// Steps the robot with `f` giving the command, until `f` says stop or
 /// `max_s` passes; returns the simulated time used.
+/// One 8 x `width_m` x 10 cm box centred at (0.3, 0) m, unturned.
+fn box_at_x_0_3(weight: WeightClass, mass_kg: f64, width_m: f64, friction: f64) -> Scene {
+    Scene {
+        placements: vec![Placement {
+            name: "test_box".into(),
+            weight,
+            mass_kg,
+            shape: ObjectShape::Box {
+                size_m: [0.08, width_m, 0.1],
+            },
+            friction,
+            position_m: [0.3, 0.0],
+            yaw_rad: 0.0,
+        }],
+    }
+}
+
+/// The squeeze's hand orientations: the left palm faces -y (planner yaw
+/// -90 degrees), the right +y.
+fn palms_facing_each_other() -> (UnitQuaternion<f64>, UnitQuaternion<f64>) {
+    (
+        robot_orientation(&yaw(-std::f64::consts::FRAC_PI_2)),
+        robot_orientation(&yaw(std::f64::consts::FRAC_PI_2)),
+    )
+}
+
 fn drive(
     robot: &mut SimRobot,
     max_s: f64,
@@ -144,25 +170,12 @@ fn a_push_stops_pressing_at_the_skills_cell_guard_below_the_safety_limit() {
 #[test]
 fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on() {
     let config = SimConfig::with_seed(13);
-    let scene = Scene {
-        placements: vec![Placement {
-            name: "test_box".into(),
-            weight: WeightClass::Heavy,
-            mass_kg: 2.0,
-            shape: ObjectShape::Box {
-                size_m: [0.08, 0.08, 0.1],
-            },
-            friction: 0.8,
-            position_m: [0.3, 0.0],
-            yaw_rad: 0.0,
-        }],
-    };
+    let scene = box_at_x_0_3(WeightClass::Heavy, 2.0, 0.08, 0.8);
     let mut robot = SimRobot::new(config, &scene).unwrap();
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
     let repr = RepresentationConfig::default();
-    let left_q = robot_orientation(&yaw(-std::f64::consts::FRAC_PI_2));
-    let right_q = robot_orientation(&yaw(std::f64::consts::FRAC_PI_2));
+    let (left_q, right_q) = palms_facing_each_other();
     let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
     let obs = robot.observe().unwrap();
     let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
@@ -205,27 +218,13 @@ fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on(
 fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands() {
     let config = SimConfig::with_seed(12);
     let half_width = 0.04;
-    let scene = Scene {
-        placements: vec![Placement {
-            name: "test_box".into(),
-            weight: WeightClass::Medium,
-            mass_kg: 0.2,
-            shape: ObjectShape::Box {
-                size_m: [0.08, 2.0 * half_width, 0.1],
-            },
-            friction: 0.5,
-            position_m: [0.3, 0.0],
-            yaw_rad: 0.0,
-        }],
-    };
+    let scene = box_at_x_0_3(WeightClass::Medium, 0.2, 2.0 * half_width, 0.5);
     let mut robot = SimRobot::new(config, &scene).unwrap();
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
     let repr = RepresentationConfig::default();
     let gap = half_width + 0.015 + skills.pre_touch_gap_m;
-    // Left palm faces -y (planner yaw -90 degrees), right faces +y.
-    let left_q = robot_orientation(&yaw(-std::f64::consts::FRAC_PI_2));
-    let right_q = robot_orientation(&yaw(std::f64::consts::FRAC_PI_2));
+    let (left_q, right_q) = palms_facing_each_other();
     let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
     let obs = robot.observe().unwrap();
     let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
