@@ -135,11 +135,12 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
     let mut best = f64::INFINITY;
     let mut checkpoint_error = None;
     let train_started = Instant::now();
+    let train_windows = data.train.examples.len();
     let outcome = train_with_checkpoints(
         &perception.learned,
         &file.augmentation,
         &file.training,
-        &data.train.examples,
+        data.train.examples,
         &data.validation.examples,
         |epoch, classifier| {
             bar.set_position(epoch.epoch as u64);
@@ -195,7 +196,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
         best_epoch: outcome.best_epoch,
         epochs_run: outcome.epochs.len(),
         windows: [
-            data.train.examples.len(),
+            train_windows,
             data.validation.examples.len(),
             test.examples.len(),
         ],

@@ -252,19 +252,21 @@ pub fn train(
         architecture,
         augmentation,
         config,
-        train,
+        train.to_vec(),
         validation,
         |report, _| on_epoch(report),
     )
 }
 
 /// [`train`], with `on_epoch` also seeing the classifier as it is after
-/// each epoch (to save a checkpoint when the validation loss improved).
+/// each epoch (to save a checkpoint when the validation loss improved). It
+/// takes the training examples and normalises them in place, so a large set
+/// is held once, not twice (raw and normalised).
 pub fn train_with_checkpoints(
     architecture: &LearnedConfig,
     augmentation: &AugmentationConfig,
     config: &TrainingConfig,
-    train: &[Example],
+    mut train: Vec<Example>,
     validation: &[Example],
     mut on_epoch: impl FnMut(&EpochReport, &LearnedClassifier),
 ) -> Result<TrainingOutcome, PerceptionError> {
@@ -283,10 +285,9 @@ pub fn train_with_checkpoints(
     }
     let stats = NormalisationStats::fit(train.iter().map(|e| &e.window))?;
     let classifier = LearnedClassifier::new(architecture.clone(), stats.clone(), config.seed)?;
-    let normalised: Vec<Window> = train
-        .iter()
-        .map(|e| stats.apply(&e.window))
-        .collect::<Result<_, _>>()?;
+    for e in &mut train {
+        e.window = stats.apply(&e.window)?;
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(config.seed ^ 0x5eed_a11f_8fdf_a142);
     let vars: Vec<Var> = sorted_vars(&classifier);
     let mut optimiser = AdamW::new(
@@ -308,7 +309,7 @@ pub fn train_with_checkpoints(
         let mut loss_sum = 0.0;
         let mut steps = 0;
         for chunk in order.chunks(config.batch_size) {
-            let mut windows: Vec<Window> = chunk.iter().map(|&i| normalised[i].clone()).collect();
+            let mut windows: Vec<Window> = chunk.iter().map(|&i| train[i].window.clone()).collect();
             for w in &mut windows {
                 augmentation.apply(w, &mut rng);
             }
