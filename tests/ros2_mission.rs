@@ -240,7 +240,7 @@ fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
 
 #[test]
 #[ignore = "needs a classifier that identifies the target: the committed models/classifier \
-            reaches 28.3 % object accuracy per window (issue 7); \
+            names the can but calls the heavy one medium (issue 7); \
             about a minute of wall time: cargo test --test ros2_mission -- --ignored"]
 fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     let model = root().join("models/classifier");

@@ -11,8 +11,8 @@ use crate::PerceptionError;
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LearnedConfig {
-    /// Embedding width `d` of every encoder and the fusion (paper: 128;
-    /// 32 here so that training fits 2 CPU cores).
+    /// Embedding width `d` of every encoder and the fusion (the paper's
+    /// 128; 32 trained in 2 CPU cores' time but underfitted).
     pub d_model: usize,
     /// Attention heads in every self-attention layer; divides `d_model`.
     pub heads: usize,
@@ -22,7 +22,8 @@ pub struct LearnedConfig {
     pub stream_layers: usize,
     /// Kernel of each stream's Conv1D, frames (odd).
     pub conv_kernel_frames: usize,
-    /// Stride of each stream's Conv1D, frames: 100 frames become 25 steps.
+    /// Stride of each stream's Conv1D, frames: with 8, 100 frames become 13
+    /// steps.
     pub conv_stride_frames: usize,
     /// The point-cloud encoder reads every n-th frame of the window.
     pub point_cloud_frame_stride: usize,
@@ -33,13 +34,13 @@ pub struct LearnedConfig {
 impl Default for LearnedConfig {
     fn default() -> Self {
         Self {
-            d_model: 32,
+            d_model: 128,
             heads: 4,
             fusion_layers: 1,
             stream_layers: 1,
-            conv_kernel_frames: 5,
-            conv_stride_frames: 4,
-            point_cloud_frame_stride: 10,
+            conv_kernel_frames: 9,
+            conv_stride_frames: 8,
+            point_cloud_frame_stride: 20,
             window_frames: 100,
         }
     }

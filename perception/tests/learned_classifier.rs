@@ -16,8 +16,12 @@ fn tiny() -> LearnedConfig {
     LearnedConfig {
         d_model: 8,
         heads: 2,
+        fusion_layers: 1,
+        stream_layers: 1,
+        conv_kernel_frames: 5,
+        conv_stride_frames: 4,
+        point_cloud_frame_stride: 10,
         window_frames: 20,
-        ..LearnedConfig::default()
     }
 }
 
