@@ -151,14 +151,29 @@ fn a_small_campaign_and_its_merged_shards_agree() {
         let mut args = base.to_vec();
         args.extend_from_slice(extra);
         let out = handsight(&args);
-        assert_eq!(
-            out.status.code(),
-            Some(0),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(0), "{stderr}");
+        stderr
     };
-    run(&["--out", whole.to_str().unwrap()]);
+    // stderr is not a terminal here: a line per finished mission.
+    let log = run(&["--out", whole.to_str().unwrap()]);
+    let lines: Vec<&str> = log
+        .lines()
+        .filter(|l| l.starts_with("campaign: "))
+        .collect();
+    assert_eq!(lines.len(), 4, "{log}");
+    assert!(
+        lines
+            .iter()
+            .any(|l| l.starts_with("campaign: 4/4: mission ")),
+        "{log}"
+    );
+    assert!(
+        lines
+            .iter()
+            .all(|l| l.contains(" s simulated") || l.contains("error")),
+        "{log}"
+    );
     run(&["--shard", "1/2", "--out", a.to_str().unwrap()]);
     run(&["--shard", "2/2", "--out", b.to_str().unwrap()]);
     let out = handsight(&[

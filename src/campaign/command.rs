@@ -1,8 +1,10 @@
 //! The `handsight campaign` command line: run a (sharded) campaign, or
 //! merge shards.
 
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::sync::atomic::{AtomicUsize, Ordering};
 
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
@@ -178,12 +180,20 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
         .num_threads(jobs)
         .build()
         .context("building the worker pool")?;
+    // The bar draws only on a terminal; a campaign run in the background
+    // (stderr to a file) logs a line per finished mission instead.
+    let log_each = !std::io::stderr().is_terminal();
+    let finished = AtomicUsize::new(0);
     let missions: Vec<CampaignRun> = pool.install(|| {
         plans
             .par_iter()
             .map(|plan| {
                 let run = run_planned(&loaded, *plan);
                 bar.inc(1);
+                if log_each {
+                    let k = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    eprintln!("campaign: {k}/{}: {}", plans.len(), finished_line(&run));
+                }
                 run
             })
             .collect()
@@ -225,4 +235,30 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// One finished mission for the background log: which one and how it ended.
+fn finished_line(run: &CampaignRun) -> String {
+    let which = format!(
+        "mission {} (seed {}, {} objects, target {})",
+        run.index,
+        run.seed,
+        run.objects,
+        if run.target_present {
+            "present"
+        } else {
+            "absent"
+        }
+    );
+    match (&run.report, &run.error) {
+        (Some(r), _) => {
+            let outcome = serde_json::to_value(r.outcome)
+                .ok()
+                .and_then(|v| v.as_str().map(str::to_string))
+                .unwrap_or_else(|| format!("{:?}", r.outcome));
+            format!("{which}: {outcome} after {:.1} s simulated", r.sim_time_s)
+        }
+        (None, Some(e)) => format!("{which}: error: {e}"),
+        (None, None) => format!("{which}: no report"),
+    }
 }
