@@ -5,7 +5,7 @@
 //! At tabletop scale (under 2 m) that is well under 1 um of rounding.
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use parry3d::query::{self, ShapeCastOptions};
+use parry3d::query;
 use parry3d::shape::Cuboid;
 
 use crate::{HandConfig, ObjectId, PlanningError};
@@ -99,7 +99,17 @@ impl HandShape {
     }
 
     /// Whether the hand, holding orientation `rotation`, touches `region`
-    /// anywhere on the straight move from `a` to `b` (a parry shape cast).
+    /// anywhere on the straight move from `a` to `b`.
+    ///
+    /// Exact, in f64, by the separating-axis test between the region's box
+    /// and the volume the hand box sweeps (its Minkowski sum with the
+    /// move): both are convex polytopes, so they are apart exactly when
+    /// their projections are apart on one of the region's 3 face normals,
+    /// the hand's 3, or the cross products of the edge directions (the
+    /// hand's 3 axes and the move with the region's 3 axes, and the hand's
+    /// axes with the move). parry's shape cast was used before and reported
+    /// a converged hit 1 cm clear of a 2 m tall keep-out (f32 GJK on a long
+    /// thin box), which made the planner refuse its own path.
     pub fn sweep_hits(
         &self,
         rotation: &UnitQuaternion<f64>,
@@ -107,27 +117,38 @@ impl HandShape {
         b: &Point3<f64>,
         region: &CollisionRegion,
     ) -> bool {
-        let pose = Isometry3::from_parts(Translation3::from(a.coords), *rotation).cast::<f32>();
-        let vel = (b - a).cast::<f32>();
-        let (rp, rs) = region.parry();
-        let options = ShapeCastOptions {
-            max_time_of_impact: 1.0,
-            target_distance: 0.0,
-            stop_at_penetration: true,
-            compute_impact_geometry_on_penetration: false,
+        let m = rotation.to_rotation_matrix();
+        let hand_axes = [m * Vector3::x(), m * Vector3::y(), m * Vector3::z()];
+        let region_axes = [Vector3::x(), Vector3::y(), Vector3::z()];
+        let v = b - a;
+        let region_centre = nalgebra::center(&region.min_m, &region.max_m).coords;
+        let region_half = (region.max_m - region.min_m) / 2.0;
+        let apart_on = |axis: &Vector3<f64>| {
+            let norm = axis.norm();
+            if norm < 1e-12 {
+                return false;
+            }
+            let l = axis / norm;
+            let hand_r: f64 = (0..3)
+                .map(|i| (l.dot(&hand_axes[i]) * self.half_extents_m[i]).abs())
+                .sum();
+            let region_r: f64 = (0..3).map(|i| (l[i] * region_half[i]).abs()).sum();
+            let start = l.dot(&a.coords);
+            let end = start + l.dot(&v);
+            let centre = l.dot(&region_centre);
+            start.min(end) - hand_r > centre + region_r
+                || start.max(end) + hand_r < centre - region_r
         };
-        match query::cast_shapes(
-            &pose,
-            &vel,
-            &self.parry(),
-            &rp,
-            &Vector3::zeros(),
-            &rs,
-            options,
-        ) {
-            Ok(hit) => hit.is_some(),
-            Err(_) => true,
+        let mut axes: Vec<Vector3<f64>> = Vec::with_capacity(21);
+        axes.extend(region_axes);
+        axes.extend(hand_axes);
+        for h in hand_axes.iter().chain(std::iter::once(&v)) {
+            for r in &region_axes {
+                axes.push(h.cross(r));
+            }
         }
+        axes.extend(hand_axes.iter().map(|h| h.cross(&v)));
+        !axes.iter().any(apart_on)
     }
 
     /// The first segment of a polyline (hand positions, constant
@@ -206,5 +227,63 @@ mod tests {
             hand().first_path_collision(&q, &[high_a, high_b, low_b, low_a], &[r]),
             Some((2, 0))
         );
+    }
+
+    #[test]
+    fn a_move_a_centimetre_clear_of_a_tall_keep_out_does_not_hit_it() {
+        // The stopped arm's keep-out (2 m tall) beside a lifted pass: parry's
+        // f32 shape cast called this a hit at time 0.56.
+        let keep_out = CollisionRegion {
+            min_m: Point3::new(0.65, -0.1875, 0.0),
+            max_m: Point3::new(0.73, -0.0575, 2.0),
+            object: None,
+        };
+        let q = UnitQuaternion::identity();
+        let a = Point3::new(0.648, -0.0025, 0.2295);
+        let b = Point3::new(0.6387, -0.0025, 0.2295);
+        assert!(!hand().sweep_hits(&q, &a, &b, &keep_out));
+        // 1.1 cm further towards it (y edge at -0.0585): a hit.
+        let (a2, b2) = (a - Vector3::y() * 0.011, b - Vector3::y() * 0.011);
+        assert!(hand().sweep_hits(&q, &a2, &b2, &keep_out));
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            cases: 400,
+            rng_seed: proptest::test_runner::RngSeed::Fixed(20261216),
+            ..proptest::prelude::ProptestConfig::default()
+        })]
+
+        /// The exact sweep test agrees with the hand's pose sampled every
+        /// 0.5 mm along the move: a sampled overlap is always a hit, and a
+        /// hit is never more than half a sample step from a sampled pose
+        /// that overlaps the region grown by that step.
+        #[test]
+        fn the_sweep_test_agrees_with_sampled_poses(
+            yaw in -3.2f64..3.2,
+            tilt in -0.5f64..0.5,
+            a in proptest::array::uniform3(-0.3f64..0.3),
+            b in proptest::array::uniform3(-0.3f64..0.3),
+        ) {
+            let region = region();
+            let q = UnitQuaternion::from_euler_angles(tilt, 0.0, yaw);
+            let c = Vector3::new(0.55, 0.0, 0.05);
+            let (a, b) = (Point3::from(c + Vector3::from(a)), Point3::from(c + Vector3::from(b)));
+            let step = 0.0005;
+            let n = ((b - a).norm() / step).ceil().max(1.0) as usize;
+            let overlaps = |r: &CollisionRegion| (0..=n).any(|k| {
+                let p = a + (b - a) * (k as f64 / n as f64);
+                hand().intersects(&Isometry3::from_parts(Translation3::from(p.coords), q), r)
+            });
+            let hit = hand().sweep_hits(&q, &a, &b, &region);
+            if overlaps(&region) {
+                proptest::prop_assert!(hit);
+            }
+            if hit {
+                let g = Vector3::repeat(step);
+                let grown = CollisionRegion { min_m: region.min_m - g, max_m: region.max_m + g, object: None };
+                proptest::prop_assert!(overlaps(&grown));
+            }
+        }
     }
 }

@@ -200,10 +200,11 @@ proptest! {
 
 /// Found by a random run of the property above (CI, 2026-12-15): after the
 /// right arm stops at its 211th waypoint, the left arm's `replan` round a
-/// region just left of the centre line returns `PathCollides` for the path
-/// it planned itself. Not fixed yet.
+/// region just left of the centre line returned `PathCollides` for the path
+/// it planned itself. The path was 1 cm clear of the stopped hand's 2 m
+/// tall keep-out; parry's f32 shape cast called it a hit. The sweep test is
+/// now an exact separating-axis test (`HandShape::sweep_hits`).
 #[test]
-#[ignore = "known planning bug: replan after take_over plans into a region (PathCollides)"]
 fn a_handed_over_replan_round_a_region_by_the_centre_line_succeeds() {
     use handsight_planning::BimanualSearch;
     use nalgebra::{Isometry3, Translation3, UnitQuaternion};
