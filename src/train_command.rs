@@ -4,6 +4,7 @@
 //! normalisation statistics, the report (accuracies, Table II weight
 //! precision, confusion SVGs, Table I-style ablation) and the model card.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -102,6 +103,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
         &file.data_dir,
         &perception.representation,
         &perception.windowing,
+        &perception.contact,
         &[Split::Train, Split::Validation, Split::Test],
     )?;
     if data.train.examples.is_empty() || data.validation.examples.is_empty() {
@@ -155,7 +157,9 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
                 100.0 * v.joint_accuracy
             );
             bar.set_message(line.clone());
-            if args.quiet {
+            // indicatif draws nothing when stderr is not a terminal (a
+            // training in the background): the line goes out plain.
+            if args.quiet || !std::io::stderr().is_terminal() {
                 eprintln!("{line}");
             } else {
                 bar.println(line);
