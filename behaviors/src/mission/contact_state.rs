@@ -195,30 +195,30 @@ impl ContactState {
                     .map(|v| Belief::of_vote(&v))
                     .transpose()
             }
-            FusionRule::Fused => {
-                let all: Vec<Posterior> = self
-                    .pushes
-                    .iter()
-                    .flat_map(|p| p.posteriors.iter().cloned())
-                    .collect();
-                let Some(f) = fuse(&all, fusion)? else {
-                    return Ok(None);
-                };
-                Ok(Some(Belief {
-                    label: Label::new(f.object.class, WeightClass::from_index(f.weight.class)?)?,
-                    object_confidence: f.object.confidence,
-                    weight_confidence: f.weight.confidence,
-                }))
-            }
+            FusionRule::Fused => fused_belief(self.pushes.iter(), fusion),
         }
     }
 
-    /// The verification's belief, if it ran.
-    pub fn verification_belief(&self) -> Result<Option<Belief>, MissionError> {
-        self.verification
-            .as_ref()
-            .map(|v| Belief::of_vote(&v.vote))
-            .transpose()
+    /// What verification decides under `policy`, if it ran:
+    /// `max_confidence` takes the squeeze's own vote (paper 003: the
+    /// bimanual classification confirms or rejects); `fused` multiplies
+    /// the squeeze's window posteriors with every push's, as
+    /// [`ContactState::belief`] does for the pushes. A squeeze of an object
+    /// standing on the table says little about its weight (the held-out
+    /// squeeze windows' weight accuracy is about half the pushes'), so
+    /// the fused rule lets the pushes' weight evidence count.
+    pub fn verified_belief(
+        &self,
+        policy: FusionRule,
+        fusion: &FusionConfig,
+    ) -> Result<Option<Belief>, MissionError> {
+        let Some(v) = &self.verification else {
+            return Ok(None);
+        };
+        match policy {
+            FusionRule::MaxConfidence => Belief::of_vote(&v.vote).map(Some),
+            FusionRule::Fused => fused_belief(self.pushes.iter().chain(std::iter::once(v)), fusion),
+        }
     }
 
     /// The mean of the last `n` contact points.
@@ -233,6 +233,23 @@ impl ContactState {
             .sum();
         Some(Point3::from(sum / k as f64))
     }
+}
+
+/// The fused rule's belief over every window posterior of `records`;
+/// `None` when they have no window.
+fn fused_belief<'a>(
+    records: impl Iterator<Item = &'a PushRecord>,
+    fusion: &FusionConfig,
+) -> Result<Option<Belief>, MissionError> {
+    let all: Vec<Posterior> = records.flat_map(|p| p.posteriors.iter().cloned()).collect();
+    let Some(f) = fuse(&all, fusion)? else {
+        return Ok(None);
+    };
+    Ok(Some(Belief {
+        label: Label::new(f.object.class, WeightClass::from_index(f.weight.class)?)?,
+        object_confidence: f.object.confidence,
+        weight_confidence: f.weight.confidence,
+    }))
 }
 
 /// The voted posterior of a push: the mean of its windows' posteriors.
@@ -251,4 +268,57 @@ pub fn belief_posterior(record: &PushRecord) -> Posterior {
         }
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use handsight_perception::{majority_vote, OBJECT_CLASSES, WEIGHT_CLASSES};
+
+    /// A record of `n` windows, each `object` at 0.6 and weight `weight`
+    /// at `weight_p` (the rest spread evenly).
+    fn record(n: usize, object: usize, weight: usize, weight_p: f64) -> PushRecord {
+        let mut p = Posterior {
+            object: [0.4 / (OBJECT_CLASSES - 1) as f64; OBJECT_CLASSES],
+            weight: [(1.0 - weight_p) / (WEIGHT_CLASSES - 1) as f64; WEIGHT_CLASSES],
+        };
+        p.object[object] = 0.6;
+        p.weight[weight] = weight_p;
+        let posteriors = vec![p; n];
+        let vote = *majority_vote(&posteriors).vote().expect("windows");
+        PushRecord {
+            start_m: Vector3::zeros(),
+            direction: Vector3::x(),
+            posteriors,
+            vote,
+        }
+    }
+
+    #[test]
+    fn fused_verification_lets_the_pushes_weight_evidence_count() {
+        let heavy = WeightClass::Heavy.index();
+        let medium = WeightClass::Medium.index();
+        let mut c = ContactState::new(0, Hand::Left, Vec::new());
+        let fusion = FusionConfig::default();
+        assert!(c
+            .verified_belief(FusionRule::Fused, &fusion)
+            .unwrap()
+            .is_none());
+        // Three push windows say heavy at 0.9; the squeeze's two say medium
+        // at 0.4 (and heavy at 0.2).
+        c.pushes.push(record(3, 0, heavy, 0.9));
+        c.verification = Some(record(2, 0, medium, 0.4));
+        let paper = c
+            .verified_belief(FusionRule::MaxConfidence, &fusion)
+            .unwrap()
+            .unwrap();
+        assert_eq!(paper.label.weight, WeightClass::Medium, "the squeeze alone");
+        let fused = c
+            .verified_belief(FusionRule::Fused, &fusion)
+            .unwrap()
+            .unwrap();
+        assert_eq!(fused.label.object, 0);
+        assert_eq!(fused.label.weight, WeightClass::Heavy, "pushes and squeeze");
+        assert!(fused.weight_confidence > 0.9);
+    }
 }

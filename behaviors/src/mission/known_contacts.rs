@@ -94,7 +94,10 @@ impl MissionWorld {
         if c.taken_up >= rt.max_repushes.max(1) {
             return false;
         }
-        let verdict = c.verification_belief().ok().flatten();
+        let verdict = c
+            .verified_belief(self.spec.evidence_policy, &self.spec.perception.fusion)
+            .ok()
+            .flatten();
         if c.taken_as_target {
             // Verification never classified it, or named the target and the
             // grasp failed: tries left decide.
@@ -121,15 +124,15 @@ impl MissionWorld {
         policy: handsight_perception::FusionRule,
     ) -> ObjectLabel {
         let names = &self.spec.class_names;
-        let belief = self
-            .contact(id)
-            .and_then(|c| match c.verification_belief() {
+        let belief = self.contact(id).and_then(|c| {
+            match c.verified_belief(policy, &self.spec.perception.fusion) {
                 Ok(Some(b)) => Some(b),
                 _ => c
                     .belief(policy, &self.spec.perception.fusion)
                     .ok()
                     .flatten(),
-            });
+            }
+        });
         ObjectLabel {
             class: belief
                 .map(|b| class_name(&b.label, names).object)

@@ -46,7 +46,8 @@ pub struct Identification {
     pub contact_id: u32,
     /// The single-hand stage's decision (the evidence policy's choice).
     pub single_hand: LabelConfidence,
-    /// The bimanual verification's decision, if verification ran.
+    /// The bimanual verification's decision under the evidence policy (the
+    /// squeeze's own vote, or fused with the pushes), if verification ran.
     pub verification: Option<LabelConfidence>,
 }
 

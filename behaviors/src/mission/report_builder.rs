@@ -76,7 +76,7 @@ pub(super) fn build<R: Robot>(m: &Mission<R>, wall_time_s: f64) -> MissionReport
                 }),
             taken_as_target: c.taken_as_target,
             verification: c
-                .verification_belief()
+                .verified_belief(m.spec.evidence_policy, fusion)
                 .ok()
                 .flatten()
                 .map(|b| confidence(&b, names)),

@@ -62,7 +62,7 @@ impl SyncAction for AllocateGraspForce {
         let c = w
             .contact(id)
             .ok_or_else(|| NodeError::new(format!("AllocateGraspForce: no contact {id}")))?;
-        let belief = match c.verification_belief() {
+        let belief = match c.verified_belief(w.spec.evidence_policy, &w.spec.perception.fusion) {
             Ok(Some(b)) => Some(b),
             _ => c
                 .belief(w.spec.evidence_policy, &w.spec.perception.fusion)

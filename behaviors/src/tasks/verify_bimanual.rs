@@ -58,7 +58,9 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 /// closes in to the 0.3 N contact threshold, records both hands and has
 /// the runtime classify the squeeze with both hands' tokens active.
 ///
-/// - SUCCESS: verification names the target (object and weight class);
+/// - SUCCESS: verification names the target (object and weight class;
+///   under the `fused` evidence policy the squeeze's windows are fused with
+///   the pushes', `ContactState::verified_belief`);
 ///   the hands keep squeezing at the threshold force (grip held) for the
 ///   grasp that follows.
 /// - FAILURE: verification names something else, no feasible grasp, or
@@ -177,9 +179,10 @@ impl StatefulAction for VerifyBimanual {
             }
             Some(Ok(())) => {
                 let target = w.spec.target;
+                let (policy, fusion) = (w.spec.evidence_policy, w.spec.perception.fusion.clone());
                 let verified = w
                     .contact(id)
-                    .and_then(|c| c.verification_belief().ok().flatten())
+                    .and_then(|c| c.verified_belief(policy, &fusion).ok().flatten())
                     .is_some_and(|b| b.label == target);
                 if !verified {
                     w.bimanual = None;
