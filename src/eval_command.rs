@@ -85,6 +85,7 @@ fn run_classifier(args: &EvalArgs) -> anyhow::Result<ExitCode> {
         &args.data,
         &perception.representation,
         &perception.windowing,
+        &perception.contact,
         &[split],
     )?;
     let set = match split {

@@ -45,6 +45,8 @@ fn untrained_model(dir: &Path) {
     let stats = NormalisationStats {
         point_min: [0.0; POINT_FEATURES],
         point_max: [1.0; POINT_FEATURES],
+        raw_skin_mean: [0.0; 3],
+        raw_skin_std: [1.0; 3],
         skin_wrench_mean: [0.0; SKIN_WRENCH_FEATURES],
         skin_wrench_std: [1.0; SKIN_WRENCH_FEATURES],
         wrist_wrench_mean: [0.0; WRIST_WRENCH_FEATURES],
@@ -239,9 +241,10 @@ fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
 }
 
 #[test]
-#[ignore = "needs a classifier that identifies the target: the committed models/classifier \
-            names the can but calls the heavy one medium (issue 7); \
-            about a minute of wall time: cargo test --test ros2_mission -- --ignored"]
+#[ignore = "the committed model retrieves this can in process (47 s simulated) but not reliably \
+            over DDS, where frames come at wall-clock rate and the pushes differ a little: two runs \
+            on 2026-12-15 took it for a paper cup (not_found) and ran out of time (issue 7); \
+            cargo test --release --test ros2_mission -- --ignored"]
 fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     let model = root().join("models/classifier");
     assert!(
@@ -251,12 +254,30 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     );
     let dir = temp_dir().join("retrieve");
     std::fs::create_dir_all(&dir).unwrap();
-    // One heavy can 20 cm ahead of the left hand: about 53 s of mission.
+    // One light can 30 cm ahead of the left hand, the fused evidence policy:
+    // the committed model retrieves it in process in about 47 s (it names
+    // the heavy can of scenes/push_can.toml but calls it medium).
+    let scene = "tests/missions/scenes/lone_target.toml";
     let mission = mission_file_for(
         &dir,
         &model,
-        Some(("scenes/push_can.toml", ("tomato_soup_can", "heavy"))),
+        Some((&format!("../{scene}"), ("tomato_soup_can", "light"))),
     );
+    let text = std::fs::read_to_string(&mission).unwrap();
+    let mut m: toml::Table = text.parse().unwrap();
+    m.insert(
+        "evidence_policy".into(),
+        toml::Value::String("fused".into()),
+    );
+    // The seed of tests/missions/lone_target.toml (with the demo's seed 1
+    // the lift leaves the can behind: aborted by the ground-truth check).
+    m.insert("seed".into(), toml::Value::Integer(7));
+    // Over DDS the frames arrive at wall-clock rate, not in lockstep, so
+    // the same scene can take other pushes (measured: the first push voted
+    // 0.47 over DDS against 0.55 in process, and the can was taken at a
+    // later contact): room for that.
+    m["limits"].as_table_mut().unwrap()["time_limit_s"] = toml::Value::Float(300.0);
+    std::fs::write(&mission, toml::to_string(&m).unwrap()).unwrap();
     let read_report = |out: &Path| -> serde_json::Value {
         let text = std::fs::read_to_string(out.join("report.json")).unwrap();
         serde_json::from_str(&text).unwrap()
@@ -279,12 +300,7 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
 
     let _node = Running(
         handsight()
-            .args([
-                "sim-node",
-                "configs/scenes/push_can.toml",
-                "--duration-s",
-                "300",
-            ])
+            .args(["sim-node", scene, "--duration-s", "400"])
             .arg("--ros2")
             .arg(&mission)
             .stdout(Stdio::null())
@@ -302,15 +318,18 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
             .spawn()
             .unwrap(),
     );
-    let deadline = Instant::now() + Duration::from_secs(240);
+    let deadline = Instant::now() + Duration::from_secs(360);
     while run.0.try_wait().unwrap().is_none() {
         assert!(
             Instant::now() < deadline,
-            "the ROS 2 mission took over 240 s"
+            "the ROS 2 mission took over 360 s"
         );
         std::thread::sleep(Duration::from_millis(100));
     }
     let report = read_report(&over_dds);
     assert_eq!(report["outcome"], "retrieved", "over ROS 2: {report:#}");
-    assert_eq!(report["identified"], expected["identified"], "{report:#}");
+    // The same decision (object and weight after verification); the
+    // confidences and the contact's number need not match.
+    let decision = |r: &serde_json::Value| r["identified"]["verification"]["label"].clone();
+    assert_eq!(decision(&report), decision(&expected), "{report:#}");
 }

@@ -71,4 +71,4 @@ pub use training::{
 pub use virtual_wrench::{skin_wrenches, SkinWrenches};
 pub use voting::{majority_vote, ClassVote, Vote, VoteOutcome};
 pub use window::{modality_name, FrameFeatures, Window};
-pub use windowing::WindowingConfig;
+pub use windowing::{contact_onset, WindowingConfig};

@@ -1,8 +1,13 @@
 //! Normalisation statistics fitted on training windows (Sec. III-C e):
 //! point clouds per-channel min-max; skin and wrist wrenches mean-std; pose
 //! translation min-max with the quaternion renormalised to unit norm. The
-//! raw skin signals are LayerNorm-ed per frame inside the network, so they
-//! need no statistics. Saved as JSON next to the model.
+//! raw skin signals are LayerNorm-ed per frame inside the network; before
+//! that each of their three channels (proximity, force in N, distance in m)
+//! is standardised over the active hands' cells, so that the LayerNorm sees
+//! comparable units: unscaled, a 2 N force would set a frame's spread and
+//! squash the distance channel (a few cm, the shape cue) to nothing, and a
+//! frame without contact would have its noise blown up. Saved as JSON next
+//! to the model.
 
 // Channels are indexed in step across data and statistics arrays.
 #![allow(clippy::needless_range_loop)]
@@ -12,9 +17,12 @@ use std::path::Path;
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    PerceptionError, Window, CELLS, POINT_FEATURES, POSE_FEATURES, SKIN_WRENCH_FEATURES,
-    WRIST_WRENCH_FEATURES,
+    PerceptionError, Window, CELLS, POINT_FEATURES, POSE_FEATURES, RAW_SKIN_FEATURES,
+    SKIN_WRENCH_FEATURES, WRIST_WRENCH_FEATURES,
 };
+
+/// Channels of the raw skin signals (proximity, force, distance).
+const RAW_SKIN_CHANNELS: usize = RAW_SKIN_FEATURES / CELLS;
 
 /// A range or a standard deviation below this is taken as 1 (a channel that
 /// never changed in training is passed through shifted, not blown up).
@@ -28,6 +36,11 @@ pub struct NormalisationStats {
     pub point_min: [f64; POINT_FEATURES],
     /// Per-channel maximum of the active points.
     pub point_max: [f64; POINT_FEATURES],
+    /// Mean of each raw skin channel (proximity, force N, distance m) over
+    /// the active hands' cells.
+    pub raw_skin_mean: [f64; RAW_SKIN_CHANNELS],
+    /// Standard deviation of each raw skin channel.
+    pub raw_skin_std: [f64; RAW_SKIN_CHANNELS],
     /// Mean of each skin wrench channel.
     pub skin_wrench_mean: [f64; SKIN_WRENCH_FEATURES],
     /// Standard deviation of each skin wrench channel.
@@ -47,6 +60,7 @@ impl NormalisationStats {
     pub fn fit<'a>(windows: impl IntoIterator<Item = &'a Window>) -> Result<Self, PerceptionError> {
         let mut point_min = [f64::INFINITY; POINT_FEATURES];
         let mut point_max = [f64::NEG_INFINITY; POINT_FEATURES];
+        let mut raw_skin = Moments::<RAW_SKIN_CHANNELS>::default();
         let mut skin = Moments::<SKIN_WRENCH_FEATURES>::default();
         let mut wrist = Moments::<WRIST_WRENCH_FEATURES>::default();
         let mut translation_min_m = [f64::INFINITY; 3];
@@ -64,6 +78,13 @@ impl NormalisationStats {
                         point_min[c] = point_min[c].min(point[c] as f64);
                         point_max[c] = point_max[c].max(point[c] as f64);
                     }
+                }
+            }
+            for frame in w.raw_skin.chunks_exact(RAW_SKIN_FEATURES) {
+                for cell in (0..CELLS).filter(|&c| w.hand_mask[c]) {
+                    raw_skin.add(&std::array::from_fn::<f32, RAW_SKIN_CHANNELS, _>(|k| {
+                        frame[k * CELLS + cell]
+                    }));
                 }
             }
             skin.add(&w.skin_wrenches);
@@ -96,11 +117,14 @@ impl NormalisationStats {
                 translation_max_m[c] = centre + 0.5 * MIN_TRANSLATION_RANGE_M;
             }
         }
+        let (raw_skin_mean, raw_skin_std) = raw_skin.mean_std();
         let (skin_wrench_mean, skin_wrench_std) = skin.mean_std();
         let (wrist_wrench_mean, wrist_wrench_std) = wrist.mean_std();
         Ok(Self {
             point_min,
             point_max,
+            raw_skin_mean,
+            raw_skin_std,
             skin_wrench_mean,
             skin_wrench_std,
             wrist_wrench_mean,
@@ -110,7 +134,8 @@ impl NormalisationStats {
         })
     }
 
-    /// A normalised copy of `window`. Inactive points are set to zero.
+    /// A normalised copy of `window`. Inactive points and the inactive
+    /// hand's raw skin entries are set to zero.
     pub fn apply(&self, window: &Window) -> Result<Window, PerceptionError> {
         window.validate()?;
         let mut w = window.clone();
@@ -119,6 +144,18 @@ impl NormalisationStats {
                 for c in 0..POINT_FEATURES {
                     point[c] = if window.hand_mask[cell] {
                         min_max(point[c], self.point_min[c], self.point_max[c])
+                    } else {
+                        0.0
+                    };
+                }
+            }
+        }
+        for frame in w.raw_skin.chunks_exact_mut(RAW_SKIN_FEATURES) {
+            for k in 0..RAW_SKIN_CHANNELS {
+                for cell in 0..CELLS {
+                    let v = &mut frame[k * CELLS + cell];
+                    *v = if window.hand_mask[cell] {
+                        ((*v as f64 - self.raw_skin_mean[k]) / spread(self.raw_skin_std[k])) as f32
                     } else {
                         0.0
                     };
@@ -180,6 +217,8 @@ impl NormalisationStats {
             .point_min
             .iter()
             .chain(&stats.point_max)
+            .chain(&stats.raw_skin_mean)
+            .chain(&stats.raw_skin_std)
             .chain(&stats.skin_wrench_mean)
             .chain(&stats.skin_wrench_std)
             .chain(&stats.wrist_wrench_mean)
@@ -275,6 +314,8 @@ mod tests {
         let mut frames = vec![FrameFeatures::default(); 2];
         frames[0].point_cloud[0] = [0.1, 0.2, 0.3, 0.0, 0.5, 0.0];
         frames[1].point_cloud[0] = [0.3, 0.2, 0.5, 1.0, 0.5, 0.5];
+        frames[0].raw_skin[CELLS] = 2.0; // cell 0's force
+        frames[0].raw_skin[CELLS + 50] = 9.0; // an inactive cell: ignored, then zero
         frames[0].skin_wrenches[0] = 1.0;
         frames[1].skin_wrenches[0] = 3.0;
         frames[0].pose = [0.0, 1.0, 2.0, 0.0, 0.0, 0.0, 2.0];
@@ -288,7 +329,16 @@ mod tests {
         assert!((s.point_max[0] - 0.3).abs() < 1e-7);
         assert!((s.skin_wrench_mean[0] - 2.0).abs() < 1e-12);
         assert!((s.skin_wrench_std[0] - 1.0).abs() < 1e-12);
+        // Force channel over the active cells 0 and 1 of both frames:
+        // 2, 0, 0, 0: mean 0.5, std sqrt(0.75).
+        assert!((s.raw_skin_mean[1] - 0.5).abs() < 1e-12);
+        assert!((s.raw_skin_std[1] - 0.75f64.sqrt()).abs() < 1e-12);
+        assert_eq!((s.raw_skin_mean[0], s.raw_skin_std[0]), (0.0, 0.0));
         let n = s.apply(&w).unwrap();
+        let force_sd = 0.75f32.sqrt();
+        assert!((n.raw_skin[CELLS] - 1.5 / force_sd).abs() < 1e-6);
+        assert!((n.raw_skin[CELLS + 1] + 0.5 / force_sd).abs() < 1e-6);
+        assert_eq!(n.raw_skin[CELLS + 50], 0.0, "the inactive cell is zero");
         assert!((n.point_cloud[0] - 0.1 / 0.3).abs() < 1e-6);
         assert_eq!(n.point_cloud[2 * 6], 0.0, "inactive points are zero");
         assert!((n.skin_wrenches[0] + 1.0).abs() < 1e-6);

@@ -1,8 +1,9 @@
-//! One push, end to end: cut its frames into windows, classify each, vote.
+//! One push, end to end: cut its frames into windows from the contact
+//! onset, classify each, vote.
 
 use crate::{
-    majority_vote, Availability, FrameFeatures, ObjectClassifier, PerceptionError, Posterior,
-    VoteOutcome, Window, WindowingConfig, CELLS,
+    contact_onset, majority_vote, Availability, ContactConfig, FrameFeatures, ObjectClassifier,
+    PerceptionError, Posterior, VoteOutcome, Window, WindowingConfig, CELLS,
 };
 
 /// What one push gives: every window's posterior, in order, and their vote.
@@ -15,16 +16,19 @@ pub struct PushClassification {
 }
 
 /// Classifies the frames of one push with `classifier`: windows of
-/// `windowing`, each with `hand_mask` and `availability`, then the majority
-/// vote. A push shorter than one window gives [`VoteOutcome::NoWindows`].
+/// `windowing` from the contact onset ([`contact_onset`] with `contact`),
+/// each with `hand_mask` and `availability`, then the majority vote. A push
+/// shorter than one window from its onset gives [`VoteOutcome::NoWindows`].
 pub fn classify_push(
     classifier: &mut dyn ObjectClassifier,
     frames: &[FrameFeatures],
     hand_mask: [bool; CELLS],
     availability: Availability,
     windowing: &WindowingConfig,
+    contact: &ContactConfig,
 ) -> Result<PushClassification, PerceptionError> {
     windowing.validate()?;
+    let frames = &frames[contact_onset(frames, contact)..];
     let windows = windowing
         .windows(frames)
         .map(|w| Window::from_frames(w, hand_mask, availability))
@@ -51,6 +55,7 @@ mod tests {
             [true; CELLS],
             Availability::all(),
             &WindowingConfig::default(),
+            &ContactConfig::default(),
         )
         .unwrap();
         assert_eq!(r.posteriors.len(), 3);
@@ -62,9 +67,24 @@ mod tests {
             [true; CELLS],
             Availability::all(),
             &WindowingConfig::default(),
+            &ContactConfig::default(),
         )
         .unwrap();
         assert_eq!(short.vote, VoteOutcome::NoWindows);
         assert!(short.posteriors.is_empty());
+        // 200 frames, the skin first feels something at frame 120: the 80
+        // frames from there are shorter than a window.
+        let mut late = frames.clone();
+        late[120].raw_skin[CELLS] = 1.0;
+        let r = classify_push(
+            &mut c,
+            &late,
+            [true; CELLS],
+            Availability::all(),
+            &WindowingConfig::default(),
+            &ContactConfig::default(),
+        )
+        .unwrap();
+        assert_eq!(r.vote, VoteOutcome::NoWindows, "windows start at the onset");
     }
 }

@@ -7,11 +7,17 @@
 //! classified (at most `S - 1` of them); a trajectory shorter than `T` gives
 //! no window at all, which is an outcome ([`crate::VoteOutcome::NoWindows`]),
 //! not an error: the mission pushes again.
+//!
+//! A trajectory is windowed from its contact onset ([`contact_onset`]): a
+//! re-push starts a few centimetres off the object, and the frames before
+//! the skin first feels it carry nothing about the object (a fifth of the
+//! re-push windows of the simulated data set had under 10 frames of
+//! contact). Data set and mission cut the same way.
 
 use serde::{Deserialize, Serialize};
 
 use crate::error::bad_config;
-use crate::PerceptionError;
+use crate::{ContactConfig, FrameFeatures, PerceptionError, CELLS};
 
 /// Window length and stride, in frames (100 Hz frames on the paper's robot).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -76,9 +82,42 @@ impl WindowingConfig {
     }
 }
 
+/// The first frame in which a cell of an active hand is in contact (force
+/// above `contact.force_threshold_n` or raw proximity above
+/// `contact.proximity_threshold`, as [`crate::detect_contacts`] decides);
+/// 0 when no frame is, so that a push into empty space (a negative) keeps
+/// all its frames.
+pub fn contact_onset(frames: &[FrameFeatures], contact: &ContactConfig) -> usize {
+    let in_contact = |f: &FrameFeatures| {
+        (0..CELLS).any(|i| {
+            f.raw_skin[i] as f64 > contact.proximity_threshold
+                || f.raw_skin[CELLS + i] as f64 > contact.force_threshold_n
+        })
+    };
+    frames.iter().position(in_contact).unwrap_or(0)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_contact_onset_is_the_first_frame_a_cell_feels_the_object() {
+        let c = ContactConfig::default();
+        let mut frames = vec![FrameFeatures::default(); 6];
+        assert_eq!(contact_onset(&frames, &c), 0, "no contact: every frame");
+        frames[4].raw_skin[CELLS + 50] = (c.force_threshold_n + 0.01) as f32;
+        assert_eq!(contact_onset(&frames, &c), 4, "a force");
+        frames[2].raw_skin[3] = (c.proximity_threshold - 0.01) as f32;
+        assert_eq!(
+            contact_onset(&frames, &c),
+            4,
+            "below the threshold: not yet"
+        );
+        frames[3].raw_skin[3] = (c.proximity_threshold + 0.01) as f32;
+        assert_eq!(contact_onset(&frames, &c), 3, "a proximity");
+        assert_eq!(contact_onset(&[], &c), 0);
+    }
 
     #[test]
     fn window_counts_at_the_edges() {

@@ -2,6 +2,7 @@
 //! parallel over seeds (rayon), one MCAP recording per seed, with a
 //! progress bar. Each recording depends on its seed alone.
 
+use std::collections::BTreeMap;
 use std::time::Instant;
 
 use anyhow::Context;
@@ -11,6 +12,15 @@ use serde::Serialize;
 
 use super::episode::run_episode;
 use super::{Configs, Scenario, Split};
+
+/// One object's segments and dropped motions.
+#[derive(Clone, Copy, Debug, Default, Serialize)]
+pub struct ObjectTally {
+    /// Segments written.
+    pub segments: usize,
+    /// Motions dropped.
+    pub dropped: usize,
+}
 
 /// What a generation run produced.
 #[derive(Clone, Debug, Default, Serialize)]
@@ -23,6 +33,11 @@ pub struct GenerationSummary {
     pub dropped: usize,
     /// Categories (object-weight variants plus negative).
     pub categories: usize,
+    /// Segments written and motions dropped per object name, over all
+    /// splits: an object the generator's motions rarely touch (a ball rolls
+    /// off the palm) shows here before it shows as a class the model
+    /// never learned.
+    pub per_object: BTreeMap<String, ObjectTally>,
     /// Wall time, s.
     pub wall_time_s: f64,
 }
@@ -48,7 +63,7 @@ pub fn generate(configs: &Configs, progress: bool) -> anyhow::Result<GenerationS
         ProgressStyle::with_template("{bar:40} {pos}/{len} recordings {elapsed} (eta {eta})")
             .expect("a valid progress template"),
     );
-    let results: Vec<(Split, super::episode::EpisodeSummary)> = seeds
+    let results: Vec<(Split, String, super::episode::EpisodeSummary)> = seeds
         .par_iter()
         .map(|&(seed, split)| {
             let scenario = Scenario::new(configs, &categories, seed, split)?;
@@ -56,7 +71,7 @@ pub fn generate(configs: &Configs, progress: bool) -> anyhow::Result<GenerationS
             let summary = run_episode(&scenario, configs, &path)
                 .with_context(|| format!("recording seed {seed} to {}", path.display()))?;
             bar.inc(1);
-            Ok((split, summary))
+            Ok((split, scenario.category.name.clone(), summary))
         })
         .collect::<anyhow::Result<_>>()?;
     bar.finish_and_clear();
@@ -65,7 +80,10 @@ pub fn generate(configs: &Configs, progress: bool) -> anyhow::Result<GenerationS
         categories: categories.len(),
         ..Default::default()
     };
-    for (split, r) in results {
+    for (split, object, r) in results {
+        let tally = summary.per_object.entry(object).or_default();
+        tally.segments += r.segments;
+        tally.dropped += r.dropped;
         let k = match split {
             Split::Train => 0,
             Split::Validation => 1,

@@ -5,7 +5,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use handsight_perception::{Example, RepresentationConfig, WindowingConfig};
+use handsight_perception::{ContactConfig, Example, RepresentationConfig, WindowingConfig};
 use rayon::prelude::*;
 
 use super::{LoadedRecording, SegmentKind, Split};
@@ -51,12 +51,13 @@ fn recordings_in(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     Ok(paths)
 }
 
-/// Reads every recording under `dir` (in parallel) into windows; `keep`
-/// chooses the splits to read.
+/// Reads every recording under `dir` (in parallel) into windows (from each
+/// segment's contact onset by `contact`); `keep` chooses the splits to read.
 pub fn load_split(
     dir: &Path,
     representation: &RepresentationConfig,
     windowing: &WindowingConfig,
+    contact: &ContactConfig,
     keep: &[Split],
 ) -> anyhow::Result<LoadedSplit> {
     let paths = recordings_in(dir)?;
@@ -69,7 +70,7 @@ pub fn load_split(
             }
             let kinds: Vec<SegmentKind> = rec.labels.segments.iter().map(|s| s.kind).collect();
             let examples = rec
-                .examples(representation, windowing, path)?
+                .examples(representation, windowing, contact, path)?
                 .into_iter()
                 .map(|(si, e)| (si, kinds[si], e))
                 .collect();

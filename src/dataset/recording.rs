@@ -23,8 +23,8 @@ use handsight_bridge::mcap::msgs::std_msgs::Header;
 use handsight_bridge::mcap::topics::{hand_topic, EE_POSE, SENSOR_QOS, SKIN_RAW, WRENCH};
 use handsight_bridge::mcap::{Recorder, RecorderOptions, RecordingReader, TopicHandle};
 use handsight_perception::{
-    frame_features, Availability, Example, Label, RepresentationConfig, WeightClass, Window,
-    WindowingConfig,
+    contact_onset, frame_features, Availability, ContactConfig, Example, Label,
+    RepresentationConfig, WeightClass, Window, WindowingConfig,
 };
 use handsight_robot::{
     EePose, Hand, HandObservation, PerHand, SkinCellReading, SkinFrame, SkinLayout, Twist, Wrench,
@@ -344,11 +344,13 @@ impl LoadedRecording {
         Ok(Self { labels, frames })
     }
 
-    /// Each segment's windows with their labels and the segment's index.
+    /// Each segment's windows, from its contact onset by `contact`, with
+    /// their labels and the segment's index.
     pub fn examples(
         &self,
         representation: &RepresentationConfig,
         windowing: &WindowingConfig,
+        contact: &ContactConfig,
         path: &Path,
     ) -> anyhow::Result<Vec<(usize, Example)>> {
         let mut out = Vec::new();
@@ -392,7 +394,9 @@ impl LoadedRecording {
             let Some(mask) = mask else { continue };
             let label = Label::new(seg.object_class, seg.weight_class)
                 .with_context(|| format!("{}: segment {si} label", path.display()))?;
-            for w in windowing.windows(&feats) {
+            // From the contact onset, as the mission classifies (classify_push).
+            let feats = &feats[contact_onset(&feats, contact)..];
+            for w in windowing.windows(feats) {
                 let window = Window::from_frames(w, mask, Availability::all())
                     .with_context(|| format!("{}: segment {si} window", path.display()))?;
                 out.push((si, Example { window, label }));

@@ -196,10 +196,15 @@ impl Scenario {
             0.5 * ((a1 - a0).powi(2) + (b1 - b0).powi(2)).sqrt()
         });
         let back = radius + 0.045 + rng.random_range(0.0..0.03);
-        // A lane passes the object anywhere across the hand's width, as
-        // the mission's lanes do: the contact normal varies with where the
-        // hand meets it.
-        let reach = 0.8 * (radius.min(0.06) + SkinLayout::tomm_hand().hand_half_extents_m.y);
+        // A lane passes the object anywhere across the hand's width, out to
+        // a graze of the hand's side edge (its side cells sense about 1 cm
+        // off), as the mission's lanes do: lanes 8 cm apart often first meet
+        // an object with the palm's edge or the side, and the push then
+        // goes along the side's normal. The contact normal varies with
+        // where the hand meets it. (Up to 80 % of the graze distance before
+        // 2026-12-15: a lone can's first pushes in a mission were sideways,
+        // which the data had hardly shown.)
+        let reach = radius.min(0.06) + SkinLayout::tomm_hand().hand_half_extents_m.y + 0.01;
         let across = Vector3::new(-sweep_direction.y, sweep_direction.x, 0.0);
         let offset = rng.random_range(-reach..=reach);
         let start = Vector3::new(x, y, 0.0) - sweep_direction * back + across * offset;

@@ -225,6 +225,7 @@ fn check_belief(
         mask,
         Availability::all(),
         &perception.windowing,
+        &perception.contact,
     )?;
     if result.posteriors.len() != belief.windows as usize {
         differences.push(format!(

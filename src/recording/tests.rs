@@ -230,6 +230,7 @@ fn belief(
         mask,
         Availability::all(),
         &spec.perception.windowing,
+        &spec.perception.contact,
     )
     .unwrap();
     let VoteOutcome::Decided(vote) = push.vote else {

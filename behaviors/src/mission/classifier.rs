@@ -1,7 +1,7 @@
 //! Which classifier a mission uses, and ground truth for the calibrated one.
 
 use handsight_perception::{
-    classify_push, Availability, CalibratedClassifier, Label, LearnedClassifier,
+    classify_push, Availability, CalibratedClassifier, ContactConfig, Label, LearnedClassifier,
     PushClassification, WindowingConfig,
 };
 
@@ -55,7 +55,8 @@ impl<R> MissionClassifier<R> {
         }
     }
 
-    /// Classifies a recorded trajectory: windows, classify, vote. The
+    /// Classifies a recorded trajectory: windows from the contact onset,
+    /// classify, vote. The
     /// calibrated classifier first draws its posterior for the object
     /// touched near `point_m`.
     pub fn classify(
@@ -65,6 +66,7 @@ impl<R> MissionClassifier<R> {
         trajectory: &Trajectory,
         point_m: [f64; 3],
         windowing: &WindowingConfig,
+        contact: &ContactConfig,
     ) -> Result<PushClassification, MissionError> {
         let classifier: &mut dyn handsight_perception::ObjectClassifier = match self {
             MissionClassifier::Learned { classifier, .. } => classifier,
@@ -87,6 +89,7 @@ impl<R> MissionClassifier<R> {
             trajectory.hand_mask(),
             Availability::all(),
             windowing,
+            contact,
         )?)
     }
 }

@@ -2,7 +2,7 @@
 //! stepped with this cycle's observation, finished pushes and squeezes are
 //! classified, and sweeps that meet an object open a new contact.
 
-use handsight_perception::{PushClassification, VoteOutcome};
+use handsight_perception::{contact_onset, PushClassification, VoteOutcome};
 use handsight_robot::{Command, Hand, HandCommand, Twist};
 use nalgebra::Point3;
 
@@ -435,6 +435,7 @@ fn classify<R>(
     let policy = w.spec.evidence_policy;
     let fusion = w.spec.perception.fusion.clone();
     let windowing = w.spec.perception.windowing;
+    let contact = w.spec.perception.contact.clone();
     let Some(c) = w.contacts.iter_mut().find(|c| c.id == id) else {
         return Ok(Err(format!("contact {id} is unknown")));
     };
@@ -443,11 +444,12 @@ fn classify<R>(
         .map(|p| [p.x, p.y, p.z])
         .unwrap_or([start_m.x, start_m.y, start_m.z]);
     let PushClassification { posteriors, vote } =
-        classifier.classify(robot, stage, trajectory, point, &windowing)?;
+        classifier.classify(robot, stage, trajectory, point, &windowing, &contact)?;
     let VoteOutcome::Decided(vote) = vote else {
         return Ok(Err(format!(
-            "{} frames: too few for one window of {}",
+            "{} frames ({} from the contact onset): too few for one window of {}",
             trajectory.frames().len(),
+            trajectory.frames().len() - contact_onset(trajectory.frames(), &contact),
             windowing.length_frames
         )));
     };
