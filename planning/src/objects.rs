@@ -95,7 +95,11 @@ impl VoxelMap {
             y: seed.y,
             z: seed.z,
         };
-        let v = self.grid.locate(seed).ok_or_else(no_contact)?;
+        let v = self
+            .grid
+            .locate(seed)
+            .or_else(|| self.locate_above_ceiling(seed))
+            .ok_or_else(no_contact)?;
         let start = std::iter::once([0i64, 0, 0])
             .chain(neighbours26())
             .filter_map(|d| self.offset(v, d))

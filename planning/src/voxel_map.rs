@@ -33,7 +33,8 @@ pub struct IntegrationStats {
     pub newly_free: usize,
     /// Voxels that became contact.
     pub newly_contact: usize,
-    /// Contact points that fell outside the map (ignored).
+    /// Contact points that fell outside the map (ignored); those above its
+    /// ceiling but over it are marked in the column's top voxel instead.
     pub contacts_outside: usize,
 }
 
@@ -200,8 +201,14 @@ impl VoxelMap {
         }
     }
 
+    /// Marks the voxel holding contact `c`. A contact above the map's
+    /// ceiling but over the map (a part of a tall object: the catalogue
+    /// holds objects of 26 cm over a map of 15) marks its column's top
+    /// voxel and keeps its real height in the column height, so that the
+    /// object's collision region stands as tall as it was felt and a pass
+    /// over it flies above it.
     fn mark_contact(&mut self, c: &Point3<f64>, stats: &mut IntegrationStats) {
-        let Some(v) = self.grid.locate(c) else {
+        let Some(v) = self.grid.locate(c).or_else(|| self.locate_above_ceiling(c)) else {
             stats.contacts_outside += 1;
             return;
         };
@@ -214,6 +221,19 @@ impl VoxelMap {
         self.contact_z[i] = self.contact_z[i].max(c.z);
         let col = v[0] * self.grid.dims()[1] + v[1];
         self.column_z[col] = self.column_z[col].max(c.z);
+    }
+
+    /// The top voxel of the column under `c` when `c` lies above the map's
+    /// ceiling within its table-plane bounds.
+    pub(crate) fn locate_above_ceiling(&self, c: &Point3<f64>) -> Option<VoxelIndex> {
+        let g = &self.grid;
+        let top_m = g.origin_m().z + g.dims()[2] as f64 * g.voxel_size_m();
+        // (NaN is not above it.)
+        if c.z.is_nan() || c.z < top_m {
+            return None;
+        }
+        let below = Point3::new(c.x, c.y, top_m - 0.5 * g.voxel_size_m());
+        g.locate(&below)
     }
 
     /// Sets every voxel whose centre lies in the box `[min_m, max_m]` back

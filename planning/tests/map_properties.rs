@@ -130,7 +130,11 @@ proptest! {
                     m.integrate(&frames).unwrap();
                     for f in &frames {
                         for c in &f.contacts {
-                            if let Some(v) = m.grid().locate(c) {
+                            // Above the ceiling, over the map: the column's top voxel.
+                            let g = m.grid();
+                            let top = g.origin_m().z + g.dims()[2] as f64 * g.voxel_size_m();
+                            let at = Point3::new(c.x, c.y, c.z.min(top - 0.5 * g.voxel_size_m()));
+                            if let Some(v) = g.locate(&at) {
                                 let e = shadow.entry(m.grid().flat(v)).or_insert(f64::NEG_INFINITY);
                                 *e = e.max(c.z);
                             }

@@ -165,6 +165,40 @@ fn queries_outside_the_grid_are_none_not_a_panic() {
 }
 
 #[test]
+fn a_contact_above_the_ceiling_marks_its_columns_top_voxel_at_its_real_height() {
+    let mut m = map();
+    let top = m.grid().origin_m().z + m.grid().dims()[2] as f64 * m.grid().voxel_size_m();
+    let above = Point3::new(0.505, 0.005, top + 0.085);
+    let s = m
+        .integrate(&[TactileFrame {
+            contacts: vec![above],
+            ..Default::default()
+        }])
+        .unwrap();
+    assert_eq!(s.contacts_outside, 0);
+    assert_eq!(s.newly_contact, 1);
+    assert_eq!(
+        m.state_at(&Point3::new(0.505, 0.005, top - 0.01)),
+        Some(VoxelState::Contact)
+    );
+    assert_eq!(m.max_contact_z_at_m(0.501, 0.001), Some(top + 0.085));
+    // Labelled from the contact above the ceiling, its region stands as
+    // tall as it was felt, plus the margin.
+    let id = m
+        .label_object(
+            &above,
+            ObjectLabel {
+                class: "pitcher_base".into(),
+                confidence: 0.95,
+                is_target: false,
+            },
+        )
+        .unwrap();
+    assert_eq!(m.object_bounds(id).unwrap().max_m.z, top + 0.085);
+    assert!((m.collision_regions()[0].max_m.z - (top + 0.085 + 0.02)).abs() < 1e-12);
+}
+
+#[test]
 fn contacts_outside_the_map_are_counted_not_stored() {
     let mut m = map();
     let s = m

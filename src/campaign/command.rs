@@ -12,7 +12,10 @@ use handsight_perception::FusionRule;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
-use super::{merge, plan_missions, write_figures, CampaignFile, CampaignRun, MissionPlan, Shard};
+use super::{
+    merge, plan_missions, write_figures, CampaignFile, CampaignRun, Journal, JournalHeader,
+    MissionPlan, Shard, JOURNAL_FILE,
+};
 use crate::mission_file::{random_scene, LoadedMission, TargetPresence};
 use crate::run_command::{run_sim, RunHooks};
 
@@ -65,6 +68,17 @@ struct RunCampaignArgs {
     /// Output directory (default: the mission file's `output_dir`).
     #[arg(long, short)]
     out: Option<PathBuf>,
+    /// Keep the missions an earlier run of this same campaign finished (its
+    /// `missions.jsonl` in the output directory) and run only the rest.
+    #[arg(long)]
+    resume: bool,
+}
+
+fn policy_name(p: FusionRule) -> &'static str {
+    match p {
+        FusionRule::MaxConfidence => "max_confidence",
+        FusionRule::Fused => "fused",
+    }
 }
 
 fn parse_policy(s: &str) -> Result<FusionRule, String> {
@@ -168,7 +182,32 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
         .clone()
         .unwrap_or_else(|| loaded.output_dir.clone());
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
-    let bar = ProgressBar::new(plans.len() as u64);
+    let header = JournalHeader {
+        mission: loaded.spec.name.clone(),
+        seed: args.seed,
+        runs: args.runs,
+        shard: [shard.index, shard.count],
+        evidence_policy: policy_name(loaded.spec.evidence_policy).to_string(),
+    };
+    let (journal, done) = if args.resume {
+        Journal::resume(&out, &header, &plans)?
+    } else {
+        (Journal::create(&out, &header)?, Default::default())
+    };
+    if args.resume {
+        eprintln!(
+            "campaign: resuming: {} of {} missions already finished in {}",
+            done.len(),
+            plans.len(),
+            out.join(JOURNAL_FILE).display()
+        );
+    }
+    let todo: Vec<MissionPlan> = plans
+        .iter()
+        .filter(|p| !done.contains_key(&p.index))
+        .copied()
+        .collect();
+    let bar = ProgressBar::new(todo.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
             "{elapsed_precise} [{bar:40}] {pos}/{len} missions, eta {eta} {msg}",
@@ -184,20 +223,25 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
     // (stderr to a file) logs a line per finished mission instead.
     let log_each = !std::io::stderr().is_terminal();
     let finished = AtomicUsize::new(0);
-    let missions: Vec<CampaignRun> = pool.install(|| {
-        plans
-            .par_iter()
+    let ran: Vec<anyhow::Result<CampaignRun>> = pool.install(|| {
+        todo.par_iter()
             .map(|plan| {
                 let run = run_planned(&loaded, *plan);
+                journal.append(&run)?;
                 bar.inc(1);
                 if log_each {
-                    let k = finished.fetch_add(1, Ordering::Relaxed) + 1;
+                    let k = finished.fetch_add(1, Ordering::Relaxed) + 1 + done.len();
                     eprintln!("campaign: {k}/{}: {}", plans.len(), finished_line(&run));
                 }
-                run
+                Ok(run)
             })
             .collect()
     });
+    let mut missions: Vec<CampaignRun> = done.into_values().collect();
+    for run in ran {
+        missions.push(run?);
+    }
+    missions.sort_by_key(|m| m.index);
     bar.finish_and_clear();
     let command = std::env::args().collect::<Vec<_>>().join(" ");
     let mut file = CampaignFile {

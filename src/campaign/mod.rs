@@ -4,12 +4,14 @@
 
 mod campaign_file;
 mod command;
+mod journal;
 mod plan;
 pub(crate) mod plots;
 pub(crate) mod summary;
 
 pub use campaign_file::{merge, CampaignFile, CampaignRun};
 pub use command::{run, CampaignArgs};
+pub use journal::{Journal, JournalHeader, JOURNAL_FILE};
 pub use plan::{plan_missions, MissionPlan, Shard};
 pub use plots::write_figures;
 pub use summary::CampaignSummary;

@@ -57,9 +57,10 @@ impl MissionWorld {
             .fold(nalgebra::Vector3::zeros(), |a, p| a + p.coords)
             / n;
         let radius = self.spec.runtime.same_object_radius_m;
+        let bounds = self.map_bounds_xy_m();
         let mut best: Option<(f64, u32)> = None;
         for c in &self.contacts {
-            let Some(centre) = self.contact_centre_m(c.id) else {
+            let Some(centre) = c.centre_estimate_m(&self.spec.planning.push, bounds) else {
                 continue;
             };
             let d = ((centre.x - mean.x).powi(2) + (centre.y - mean.y).powi(2)).sqrt();

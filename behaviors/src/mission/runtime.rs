@@ -229,6 +229,10 @@ impl<R: Robot> Mission<R> {
             let doing = activity(&self.world.lock());
             return self.abort(format!("{reason}, while {doing}"));
         }
+        let crowded = too_many_contacts(&self.world.lock());
+        if let Some(reason) = crowded {
+            return self.abort(reason);
+        }
         self.baseline
             .correct(&self.record.observation, dt_s, &mut self.corrected);
         self.perceive()?;
@@ -450,6 +454,28 @@ impl<R: Robot> Mission<R> {
     pub fn end_reason(&self) -> Option<&str> {
         self.finished.as_ref().map(|(_, r)| r.as_str())
     }
+}
+
+/// The abort reason once the mission has met more contacts than
+/// `runtime.max_contacts`: a search that keeps meeting something it cannot
+/// mark would otherwise run to its time limit, slower every cycle.
+fn too_many_contacts(w: &MissionWorld) -> Option<String> {
+    let limit = w.spec.runtime.max_contacts as usize;
+    if w.contacts.len() <= limit {
+        return None;
+    }
+    let last = w.contacts.last()?;
+    let at = last
+        .recent_mean_m(usize::MAX)
+        .map_or_else(String::new, |p| {
+            format!(" at [{:.3}, {:.3}, {:.3}] m", p.x, p.y, p.z)
+        });
+    Some(format!(
+        "{} contacts met, over runtime.max_contacts = {limit} (the last by the {} hand{at}): \
+         the search keeps meeting something it cannot mark",
+        w.contacts.len(),
+        last.hand.name()
+    ))
 }
 
 /// What the hands were doing, for an abort's reason (which skill crossed

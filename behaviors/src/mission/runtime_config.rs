@@ -55,6 +55,10 @@ pub struct RuntimeConfig {
     /// Contact points within this of the other hand's box are the other
     /// hand, not an object (left out of the contacts and the map), m.
     pub other_hand_margin_m: f64,
+    /// A mission that has met more contacts than this aborts with the
+    /// reason (a search stuck meeting something it cannot mark; missions
+    /// of 2-6 objects meet a few tens).
+    pub max_contacts: u32,
     /// The skills' speeds, gains, tolerances and durations.
     pub skills: SkillsConfig,
 }
@@ -75,6 +79,7 @@ impl Default for RuntimeConfig {
             max_revisits: 2,
             min_revisit_probability: 0.01,
             other_hand_margin_m: 0.02,
+            max_contacts: 300,
             skills: SkillsConfig::default(),
         }
     }
@@ -163,6 +168,7 @@ impl RuntimeConfig {
                 10,
             ),
             ("max_revisits", self.max_revisits, 0, 20),
+            ("max_contacts", self.max_contacts, 1, 100_000),
         ];
         for (field, v, low, high) in counts {
             if !(low..=high).contains(&v) {

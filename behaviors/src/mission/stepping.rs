@@ -223,11 +223,18 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     let mut fresh = Vec::new();
     let mut pressed = Vec::new();
     let mut force_n = 0.0;
+    // Points beyond the map's table-plane bounds (an object pushed off the
+    // workspace) are outside the search: the map cannot mark them, so as
+    // fresh points they would be met as a new contact every cycle. They
+    // count as marked: pressed hard they re-plan, else the stall rule.
+    let [lo, hi] = w.map_bounds_xy_m();
     for (k, p) in set.cells.iter().zip(&set.points_m) {
         let p = Point3::from(*p);
-        let marked = regions
-            .iter()
-            .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01));
+        let outside = p.x < lo[0] || p.y < lo[1] || p.x > hi[0] || p.y > hi[1];
+        let marked = outside
+            || regions
+                .iter()
+                .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01));
         let cell_force_n = cells.get(*k).map_or(0.0, |c| c.total_force_n().max(0.0));
         if !marked {
             fresh.push(p);

@@ -157,11 +157,18 @@ pub fn arm_of(hand: Hand) -> Arm {
 impl MissionWorld {
     /// A contact by id.
     pub fn contact(&self, id: u32) -> Option<&ContactState> {
-        self.contacts.iter().find(|c| c.id == id)
+        // Ids are handed out as indices; the search is the fallback.
+        match self.contacts.get(id as usize) {
+            Some(c) if c.id == id => Some(c),
+            _ => self.contacts.iter().find(|c| c.id == id),
+        }
     }
 
     /// A contact by id, mutable.
     pub fn contact_mut(&mut self, id: u32) -> Option<&mut ContactState> {
+        if self.contacts.get(id as usize).is_some_and(|c| c.id == id) {
+            return self.contacts.get_mut(id as usize);
+        }
         self.contacts.iter_mut().find(|c| c.id == id)
     }
 
