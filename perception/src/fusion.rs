@@ -3,8 +3,10 @@
 //! Two rules, chosen by value ([`FusionRule`]):
 //! - [`FusionRule::MaxConfidence`], the paper's: keep the push whose vote is
 //!   most confident (object confidence; on equal confidence the earlier push);
-//! - [`FusionRule::Fused`]: treat the windows as independent evidence and
-//!   multiply their posteriors. With `p_i(c)` the posterior of window `i` of
+//! - [`FusionRule::Fused`]: treat the given posteriors as independent
+//!   evidence and multiply them (the mission gives one per push, the mean
+//!   of its windows': the overlapping windows of one push are not
+//!   independent). With `p_i(c)` posterior `i` of
 //!   `n` and `pi(c)` the class prior the classifier was trained under,
 //!   `p(c | all) ~ pi(c)^(1 - n) * prod_i p_i(c)` (each window's posterior is
 //!   `~ pi(c) p(x_i | c)`; the prior is counted once). Probabilities are
@@ -23,7 +25,7 @@ use crate::{ArgMax, PerceptionError, Posterior, Vote, OBJECT_CLASSES, WEIGHT_CLA
 pub enum FusionRule {
     /// The paper's rule: the most confident push's vote.
     MaxConfidence,
-    /// The product of all windows' posteriors (see the module doc).
+    /// The product of independent posteriors (see the module doc).
     Fused,
 }
 
@@ -115,7 +117,8 @@ pub fn max_confidence(votes: &[Vote]) -> Option<Vote> {
     best
 }
 
-/// The fused rule over every window's posterior; `None` when there is none.
+/// The fused rule over independent posteriors (the mission: one per push);
+/// `None` when there is none.
 pub fn fuse(
     posteriors: &[Posterior],
     config: &FusionConfig,

@@ -180,9 +180,9 @@ impl ContactState {
     }
 
     /// The single-hand belief under `policy`: `max_confidence` keeps the
-    /// most confident push (paper 003); `fused` multiplies every window
-    /// posterior of every push with `fusion`'s prior (uniform when empty)
-    /// and floor. `None` before the first push.
+    /// most confident push (paper 003); `fused` multiplies the pushes'
+    /// posteriors (each its windows' mean) with `fusion`'s prior (uniform
+    /// when empty) and floor. `None` before the first push.
     pub fn belief(
         &self,
         policy: FusionRule,
@@ -202,7 +202,7 @@ impl ContactState {
     /// What verification decides under `policy`, if it ran:
     /// `max_confidence` takes the squeeze's own vote (paper 003: the
     /// bimanual classification confirms or rejects); `fused` multiplies
-    /// the squeeze's window posteriors with every push's, as
+    /// the squeeze's posterior with every push's, as
     /// [`ContactState::belief`] does for the pushes. A squeeze of an object
     /// standing on the table says little about its weight (the held-out
     /// squeeze windows' weight accuracy is about half the pushes'), so
@@ -235,14 +235,22 @@ impl ContactState {
     }
 }
 
-/// The fused rule's belief over every window posterior of `records`;
-/// `None` when they have no window.
+/// The fused rule's belief over `records`: one observation per push (its
+/// windows' mean posterior, [`belief_posterior`]) multiplied across pushes;
+/// `None` when none has a window. The windows of one push overlap (T = 100,
+/// S = 40) and feel the same side of the same object: multiplied as if
+/// independent, three windows of 0.7 made 0.99, a confident decision from
+/// one push (measured in the 30-mission campaigns: 1.21 pushes and three
+/// times as many contacts per mission as the paper's rule).
 fn fused_belief<'a>(
     records: impl Iterator<Item = &'a PushRecord>,
     fusion: &FusionConfig,
 ) -> Result<Option<Belief>, MissionError> {
-    let all: Vec<Posterior> = records.flat_map(|p| p.posteriors.iter().cloned()).collect();
-    let Some(f) = fuse(&all, fusion)? else {
+    let pushes: Vec<Posterior> = records
+        .filter(|r| !r.posteriors.is_empty())
+        .map(belief_posterior)
+        .collect();
+    let Some(f) = fuse(&pushes, fusion)? else {
         return Ok(None);
     };
     Ok(Some(Belief {
@@ -319,6 +327,31 @@ mod tests {
             .unwrap();
         assert_eq!(fused.label.object, 0);
         assert_eq!(fused.label.weight, WeightClass::Heavy, "pushes and squeeze");
-        assert!(fused.weight_confidence > 0.9);
+        // 0.9 x 0.2 against 0.033 x 0.4 and 0.033 x 0.2 twice: 0.87.
+        assert!(
+            (fused.weight_confidence - 0.18 / (0.18 + 2.0 * 0.2 / 30.0 + 0.4 / 30.0)).abs() < 1e-3
+        );
+    }
+
+    #[test]
+    fn fused_pushes_count_once_each_however_many_windows_they_have() {
+        let fusion = FusionConfig::default();
+        let mut c = ContactState::new(0, Hand::Left, Vec::new());
+        // One push of five windows at 0.6: one observation, still 0.6.
+        c.pushes.push(record(5, 3, 1, 0.5));
+        let one = c.belief(FusionRule::Fused, &fusion).unwrap().unwrap();
+        assert_eq!(one.label.object, 3);
+        assert!((one.object_confidence - 0.6).abs() < 1e-9, "{one:?}");
+        // A second push agreeing: two observations, 0.36 against the
+        // others' (0.4 / 33)^2 each.
+        c.pushes.push(record(2, 3, 1, 0.5));
+        let two = c.belief(FusionRule::Fused, &fusion).unwrap().unwrap();
+        let rest = (0.4_f64 / 33.0).powi(2);
+        assert!((two.object_confidence - 0.36 / (0.36 + 33.0 * rest)).abs() < 1e-9);
+        // A push without a window adds nothing.
+        c.pushes.push(record(1, 3, 1, 0.5));
+        c.pushes.last_mut().unwrap().posteriors.clear();
+        let same = c.belief(FusionRule::Fused, &fusion).unwrap().unwrap();
+        assert_eq!(same, two);
     }
 }
