@@ -27,7 +27,7 @@ use crate::interrupt;
 use crate::mission_file::{ClassifierChoice, LoadedMission};
 use crate::recording::MissionRecording;
 use crate::status_line::StatusLine;
-use crate::summary_svg::{outcome_name, summary_svg, TrueObject};
+use crate::summary_svg::{summary_svg, TrueObject};
 use crate::truth_source::SimTruth;
 
 /// Longest the caller steps the robot after the mission ended for the
@@ -430,7 +430,7 @@ fn run_checked(args: &RunArgs) -> anyhow::Result<ExitCode> {
     println!(
         "{}: {} ({}) in {:.1} s simulated, {:.1} s wall; coverage {:.1} %; {} contacts; wrote {}",
         r.mission,
-        outcome_name(r.outcome),
+        r.outcome,
         r.reason,
         r.sim_time_s,
         r.wall_time_s,

@@ -50,16 +50,6 @@ fn outcome_colour(outcome: MissionOutcome) -> &'static str {
     }
 }
 
-/// The outcome's report name.
-pub fn outcome_name(outcome: MissionOutcome) -> &'static str {
-    match outcome {
-        MissionOutcome::Retrieved => "retrieved",
-        MissionOutcome::NotFound => "not_found",
-        MissionOutcome::WrongObject => "wrong_object",
-        MissionOutcome::Aborted => "aborted",
-    }
-}
-
 fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
@@ -240,7 +230,7 @@ pub fn summary_svg(report: &MissionReport, map: &MapSnapshot, truth: &[TrueObjec
         PANEL_PX - 20.0,
         px + 10.0,
         y,
-        outcome_name(report.outcome).to_uppercase()
+        report.outcome.name().to_uppercase()
     );
     y += 30.0;
     let mut lines: Vec<(String, &str)> = Vec::new();
@@ -302,11 +292,14 @@ pub fn summary_svg(report: &MissionReport, map: &MapSnapshot, truth: &[TrueObjec
     ));
     lines.push((
         format!(
-            "grip {:.2} / {:.2} N · lift {:.3} m held {:.1} s",
+            "grip {:.2} / {:.2} N · lift {:.3} m held {:.1} s{}",
             report.grip_force_n.left,
             report.grip_force_n.right,
             report.lift_height_m,
-            report.hold_time_s
+            report.hold_time_s,
+            report
+                .carried_load_n
+                .map_or_else(String::new, |l| format!(" carrying {l:.2} N"))
         ),
         "#000",
     ));

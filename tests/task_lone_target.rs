@@ -32,5 +32,9 @@ fn a_lone_target_in_open_space_is_retrieved() {
     assert_eq!(gt.verification_correct, Some([true, true]));
     assert!(r.lift_height_m >= 0.08, "lift {} m", r.lift_height_m);
     assert!(r.hold_time_s >= 2.0 - 1e-9, "held {} s", r.hold_time_s);
+    // The wrists took up the light can's weight (70 g in the catalogue:
+    // 0.687 N) within 10 %.
+    let load = r.carried_load_n.expect("a finished hold measures its load");
+    assert!((load - 0.07 * 9.81).abs() < 0.07, "carried {load} N");
     assert!(r.sim_time_s > 0.0 && r.sim_time_s < 900.0);
 }

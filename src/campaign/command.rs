@@ -295,13 +295,10 @@ fn finished_line(run: &CampaignRun) -> String {
         }
     );
     match (&run.report, &run.error) {
-        (Some(r), _) => {
-            let outcome = serde_json::to_value(r.outcome)
-                .ok()
-                .and_then(|v| v.as_str().map(str::to_string))
-                .unwrap_or_else(|| format!("{:?}", r.outcome));
-            format!("{which}: {outcome} after {:.1} s simulated", r.sim_time_s)
-        }
+        (Some(r), _) => format!(
+            "{which}: {} after {:.1} s simulated",
+            r.outcome, r.sim_time_s
+        ),
         (None, Some(e)) => format!("{which}: error: {e}"),
         (None, None) => format!("{which}: no report"),
     }

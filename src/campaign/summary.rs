@@ -149,11 +149,6 @@ pub struct CampaignSummary {
     pub wall_time_total_s: f64,
 }
 
-/// The outcome's report name.
-fn outcome_key(o: MissionOutcome) -> &'static str {
-    crate::summary_svg::outcome_name(o)
-}
-
 /// A failure's cause: for aborted missions the reason up to its first
 /// number, `(` or `[`, without the hand; the outcome otherwise.
 fn failure_cause(r: &MissionReport, present: Option<bool>) -> Option<String> {
@@ -194,9 +189,7 @@ impl CampaignSummary {
         let mut pushes_total = 0usize;
         let mut contacts_total = 0usize;
         for r in reports {
-            *s.outcomes
-                .entry(outcome_key(r.outcome).to_string())
-                .or_default() += 1;
+            *s.outcomes.entry(r.outcome.to_string()).or_default() += 1;
             s.sim_time_total_s += r.sim_time_s;
             s.wall_time_total_s += r.wall_time_s;
             let present = r.ground_truth.as_ref().map(|g| g.target_present);
@@ -396,6 +389,7 @@ pub(crate) mod fixtures {
             },
             lift_height_m: 0.1,
             hold_time_s: 2.0,
+            carried_load_n: Some(0.7),
             ground_truth: Some(GroundTruthScore {
                 target_present,
                 lifted: None,

@@ -159,6 +159,7 @@ fn report(classifier: String, sim_time_s: f64) -> MissionReport {
         grip_force_n: PerArm::default(),
         lift_height_m: 0.0,
         hold_time_s: 0.0,
+        carried_load_n: None,
         ground_truth: None,
     }
 }

@@ -19,6 +19,24 @@ pub enum MissionOutcome {
     Aborted,
 }
 
+impl MissionOutcome {
+    /// The outcome's report name, as `report.json` spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Retrieved => "retrieved",
+            Self::NotFound => "not_found",
+            Self::WrongObject => "wrong_object",
+            Self::Aborted => "aborted",
+        }
+    }
+}
+
+impl std::fmt::Display for MissionOutcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
 /// A class pair by name, as the user wrote the target.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct ClassName {
@@ -152,6 +170,12 @@ pub struct MissionReport {
     pub lift_height_m: f64,
     /// How long it was held at that height, s.
     pub hold_time_s: f64,
+    /// The weight the wrists took up by the lift, N: their summed vertical
+    /// force holding against gripping on the table (`None` without a
+    /// finished hold). A grasp holding less than
+    /// `skills.min_carried_load_n` failed: nothing came up.
+    #[serde(default)]
+    pub carried_load_n: Option<f64>,
     /// Ground-truth scoring (simulator only).
     pub ground_truth: Option<GroundTruthScore>,
 }

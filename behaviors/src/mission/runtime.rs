@@ -119,6 +119,7 @@ impl<R: Robot> Mission<R> {
             grip_force_n: PerHand::default(),
             identified: None,
             lift: (0.0, 0.0),
+            carried_load_n: None,
             notes: Vec::new(),
         })));
         let blackboard = Blackboard::new_root();

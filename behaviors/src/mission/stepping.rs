@@ -94,9 +94,19 @@ fn step_bimanual<R>(
         BimanualKind::GraspLift(g) => {
             command.hands = g.step(&w.observation, dt_s, &repr)?;
             w.lift = (g.lifted_m().max(w.lift.0), g.held_s());
+            if let Some(load) = g.carried_load_n() {
+                w.carried_load_n = Some(load);
+            }
             if task.outcome.is_none() {
                 match g.status() {
-                    SkillStatus::Succeeded => task.outcome = Some(Ok(())),
+                    SkillStatus::Succeeded => {
+                        task.outcome = Some(Ok(()));
+                        if let Some(load) = g.carried_load_n() {
+                            w.note(format!(
+                                "grasp of contact {id}: the wrists carry {load:.3} N more holding"
+                            ));
+                        }
+                    }
                     SkillStatus::Failed(r) => {
                         let r = r.clone();
                         task.outcome = Some(Err(r.clone()));

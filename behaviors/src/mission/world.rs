@@ -125,6 +125,8 @@ pub struct MissionWorld {
     pub identified: Option<u32>,
     /// Height the object was lifted to, m, and how long it was held, s.
     pub lift: (f64, f64),
+    /// The weight the last finished hold carried, N.
+    pub carried_load_n: Option<f64>,
     /// What went wrong on the way (skill failures, re-plans that found no
     /// way on), time-stamped, for the report.
     pub notes: Vec<String>,

@@ -21,10 +21,19 @@ enum Phase {
 
 /// Grasp with the allocated force, lift, hold.
 ///
-/// Ends [`SkillStatus::Succeeded`] after `hold_s` at the lift height (the
-/// grip is then still held and the hands still); [`SkillStatus::Failed`]
-/// when a hand's contact force stays below the closing threshold for
-/// `lost_contact_s` (the object slipped or was lost) or the lift times out.
+/// Ends [`SkillStatus::Succeeded`] after `hold_s` at the lift height with
+/// the object's weight on the wrists (the grip is then still held and the
+/// hands still); [`SkillStatus::Failed`] when a hand's contact force stays
+/// below the closing threshold for `lost_contact_s` (the object slipped or
+/// was lost), the lift times out, or the wrists carry less than
+/// `min_carried_load_n` more while holding than while gripping on the table
+/// (the hands press something, each other or the object's rim, that did
+/// not come up with them: skin contact alone cannot tell).
+///
+/// The load is the change of the two wrists' summed vertical force (world
+/// frame), the mean over the hold against the mean over the second half of
+/// the grip's settling: each sensor's bias cancels, and its noise averages
+/// down over a few hundred frames.
 #[derive(Clone, Debug)]
 pub struct GraspLiftHold {
     closers: PerHand<GraspClosing>,
@@ -40,6 +49,11 @@ pub struct GraspLiftHold {
     below_s: PerHand<f64>,
     contact_force_n: PerHand<f64>,
     tare: PerHand<Wrench>,
+    /// Sum and count of the wrists' summed world-z force while gripping
+    /// (second half of the settling) and while holding.
+    gripping_z: (f64, usize),
+    holding_z: (f64, usize),
+    carried_load_n: Option<f64>,
 }
 
 impl GraspLiftHold {
@@ -75,6 +89,9 @@ impl GraspLiftHold {
             below_s: PerHand::default(),
             contact_force_n: PerHand::default(),
             tare,
+            gripping_z: (0.0, 0),
+            holding_z: (0.0, 0),
+            carried_load_n: None,
         })
     }
 
@@ -99,6 +116,24 @@ impl GraspLiftHold {
             Phase::Lifting => self.skills.lift_speed_m_per_s,
             _ => 0.0,
         };
+        let wrists_z: f64 = Hand::BOTH
+            .iter()
+            .map(|h| {
+                let o = &obs.hands[*h];
+                (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
+            })
+            .sum();
+        match self.phase {
+            Phase::Gripping if self.phase_s >= 0.5 * self.skills.grip_settle_s => {
+                self.gripping_z.0 += wrists_z;
+                self.gripping_z.1 += 1;
+            }
+            Phase::Holding => {
+                self.holding_z.0 += wrists_z;
+                self.holding_z.1 += 1;
+            }
+            _ => {}
+        }
         let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
         for hand in Hand::BOTH {
             let m = hand_measurement(
@@ -160,7 +195,20 @@ impl GraspLiftHold {
                 self.held_s = self.phase_s;
                 if self.phase_s >= self.skills.hold_s {
                     self.phase = Phase::Held;
-                    self.status = SkillStatus::Succeeded;
+                    let mean = |(sum, n): (f64, usize)| sum / n.max(1) as f64;
+                    // The reading goes down (more negative z) by the weight
+                    // the hands took from the table.
+                    let carried = mean(self.gripping_z) - mean(self.holding_z);
+                    self.carried_load_n = Some(carried);
+                    let min = self.skills.min_carried_load_n;
+                    self.status = if carried >= min {
+                        SkillStatus::Succeeded
+                    } else {
+                        SkillStatus::Failed(format!(
+                            "the wrists carry {carried:.3} N more holding than gripping, below \
+                             skills.min_carried_load_n = {min} N: the object did not come up"
+                        ))
+                    };
                 }
             }
             _ => {}
@@ -181,6 +229,11 @@ impl GraspLiftHold {
     /// How long the object has been held at the lift height, s.
     pub fn held_s(&self) -> f64 {
         self.held_s
+    }
+
+    /// The weight the wrists took up by the lift, N (after the hold).
+    pub fn carried_load_n(&self) -> Option<f64> {
+        self.carried_load_n
     }
 
     /// The allocated grip force per hand, N.

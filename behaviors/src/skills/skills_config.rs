@@ -72,6 +72,12 @@ pub struct SkillsConfig {
     /// re-push) has touched something when a skin cell feels this much, N
     /// (cell noise is about 0.02 N).
     pub approach_touch_force_n: f64,
+    /// A grasp holds the object only if the wrists carry at least this much
+    /// more weight holding than gripping on the table, N (the lightest
+    /// catalogue object, a 10 g paper cup, weighs 0.098 N; the simulated
+    /// wrists' noise, 0.05 N a frame, averages to under 0.005 N over the
+    /// hold).
+    pub min_carried_load_n: f64,
 }
 
 impl Default for SkillsConfig {
@@ -100,6 +106,7 @@ impl Default for SkillsConfig {
             guard_skin_cell_force_n: 9.0,
             guard_wrist_force_n: 28.0,
             approach_touch_force_n: 1.0,
+            min_carried_load_n: 0.05,
         }
     }
 }
@@ -134,6 +141,7 @@ impl SkillsConfig {
                 self.approach_touch_force_n,
                 1000.0,
             ),
+            ("min_carried_load_n", self.min_carried_load_n, 100.0),
         ];
         for (name, v, max) in positive {
             if !(v.is_finite() && v > 0.0 && v <= max) {

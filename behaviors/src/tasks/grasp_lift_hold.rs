@@ -11,10 +11,13 @@ use super::task_context::{contact_port, need, read_contact};
 /// skin tare): admittance grip at the allocated force per hand, then both
 /// hands rise `lift_height_m` (10 cm) and hold `hold_s` (2 s).
 ///
-/// - SUCCESS: held for the hold time; the grip is still held and the hands
-///   still.
-/// - FAILURE: no squeeze to take over, a hand lost contact (slip) or the
-///   lift timed out; both hands stop where they are.
+/// - SUCCESS: held for the hold time with the object's weight on the wrists
+///   (at least `skills.min_carried_load_n`); the grip is still held and the
+///   hands still.
+/// - FAILURE: no squeeze to take over, a hand lost contact (slip), the
+///   lift timed out, or the wrists carry too little weight after the hold
+///   (the hands came up without the object); both hands stop where they
+///   are.
 /// - RUNNING: gripping, lifting or holding.
 /// - halted: both hands stop where they are; the grip is held (the hands
 ///   do not move apart).
