@@ -390,6 +390,7 @@ pub(crate) mod fixtures {
             lift_height_m: 0.1,
             hold_time_s: 2.0,
             carried_load_n: Some(0.7),
+            notes: Vec::new(),
             ground_truth: Some(GroundTruthScore {
                 target_present,
                 lifted: None,

@@ -160,6 +160,7 @@ fn report(classifier: String, sim_time_s: f64) -> MissionReport {
         lift_height_m: 0.0,
         hold_time_s: 0.0,
         carried_load_n: None,
+        notes: Vec::new(),
         ground_truth: None,
     }
 }

@@ -176,6 +176,10 @@ pub struct MissionReport {
     /// `skills.min_carried_load_n` failed: nothing came up.
     #[serde(default)]
     pub carried_load_n: Option<f64>,
+    /// The mission's time-stamped notes, in order: each contact met again,
+    /// re-planned pass over, refused push, failed skill and its reason.
+    #[serde(default)]
+    pub notes: Vec<String>,
     /// Ground-truth scoring (simulator only).
     pub ground_truth: Option<GroundTruthScore>,
 }

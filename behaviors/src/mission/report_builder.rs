@@ -135,6 +135,7 @@ pub(super) fn build<R: Robot>(m: &Mission<R>, wall_time_s: f64) -> MissionReport
         lift_height_m: w.lift.0,
         hold_time_s: w.lift.1,
         carried_load_n: w.carried_load_n,
+        notes: w.notes.clone(),
         ground_truth: None,
     }
 }

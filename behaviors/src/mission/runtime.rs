@@ -112,6 +112,7 @@ impl<R: Robot> Mission<R> {
             fresh_contact_s: PerHand::default(),
             sweep_progress: PerHand::new((f64::INFINITY, 0.0), (f64::INFINITY, 0.0)),
             last_pass_over_s: PerHand::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+            last_press_m: PerHand::new(None, None),
             other_hand_near: PerHand::new(false, false),
             contacts: Vec::new(),
             outcome: None,
@@ -329,6 +330,9 @@ impl<R: Robot> Mission<R> {
         }
         w.map.integrate(&frames)?;
         w.contact_sets = sets;
+        if near.left && near.right {
+            near = one_hand_yields(&w, obs);
+        }
         w.other_hand_near = near;
         w.observation.clone_from(obs);
         let obs = &self.record.observation;
@@ -455,6 +459,25 @@ impl<R: Robot> Mission<R> {
     pub fn end_reason(&self) -> Option<&str> {
         self.finished.as_ref().map(|(_, r)| r.as_str())
     }
+}
+
+/// Which hand holds still when each is within the other's skin range: the
+/// one whose next waypoint brings it closer to the other hand; the right
+/// when both or neither do. Both holding still waited for each other for
+/// the rest of a mission (seen in a campaign: 800 s of waypoints skipped
+/// one per stall time, each hand, near where the arms' regions meet).
+fn one_hand_yields(w: &MissionWorld, obs: &Observation) -> PerHand<bool> {
+    let approaches = |hand: Hand| {
+        let me = Vector3::from(obs.hands[hand].pose.position_m);
+        let other = Vector3::from(obs.hands[hand.other()].pose.position_m);
+        let next = match hand {
+            Hand::Left => w.search.left.next_pose(),
+            Hand::Right => w.search.right.next_pose(),
+        };
+        next.is_some_and(|n| (n.translation.vector - other).norm() < (me - other).norm())
+    };
+    let left_yields = approaches(Hand::Left) && !approaches(Hand::Right);
+    PerHand::new(left_yields, !left_yields)
 }
 
 /// The abort reason once the mission has met more contacts than

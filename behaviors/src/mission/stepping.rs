@@ -225,6 +225,9 @@ fn step_arm<R>(
 
 /// Follows the arm's search lanes; stops and opens a contact when the hand
 /// meets an object that is not already marked.
+/// A press this close to the hand's last press is the same one again, m.
+const PRESS_AGAIN_M: f64 = 0.03;
+
 fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, MissionError> {
     let skills = w.spec.runtime.skills.clone();
     let regions = w.map.collision_regions();
@@ -261,10 +264,29 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     // margin) are left to the stall rule below.
     // At most once per `sweep_stall_s`: a new path that still presses is
     // followed (or given up by the stall rule) rather than re-planned again.
+    // A press where this hand last pressed (within `PRESS_AGAIN_M`) comes
+    // from the re-planned path: re-planning again would lead back there
+    // again (seen: the same press every 31 s for 300 s), so the lane's
+    // waypoint is given up instead, as the stall rule would.
     let now = w.observation.time_s;
     if !pressed.is_empty() && now - w.last_pass_over_s[hand] >= skills.sweep_stall_s {
         w.last_pass_over_s[hand] = now;
         let at = pressed[0];
+        let again = w.last_press_m[hand].is_some_and(|p| (p - at).norm() < PRESS_AGAIN_M);
+        w.last_press_m[hand] = Some(at);
+        if again {
+            let search = w.search.arm_mut(arm_of(hand));
+            let skipped = search.next_pose().map(|n| n.translation.vector);
+            search.advance();
+            w.sweep_progress[hand] = (f64::INFINITY, 0.0);
+            w.note(format!(
+                "{} hand pressed the marked object at {:?} again after re-planning: waypoint {:?} skipped",
+                hand.name(),
+                [at.x, at.y, at.z],
+                skipped.map(|v| [v.x, v.y, v.z])
+            ));
+            return Ok(STOP);
+        }
         w.note(format!(
             "{} hand pressed a marked object at {:?}: re-planned over it",
             hand.name(),

@@ -110,6 +110,8 @@ pub struct MissionWorld {
     /// When each sweeping hand last re-planned over a marked object it
     /// pressed (observation time, s).
     pub last_pass_over_s: PerHand<f64>,
+    /// Where each hand last pressed a marked object (a re-plan's cause).
+    pub last_press_m: PerHand<Option<Point3<f64>>>,
     /// Whether each hand's skin felt the other hand this cycle (those
     /// points are left out of its contacts).
     pub other_hand_near: PerHand<bool>,
