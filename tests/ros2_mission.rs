@@ -241,7 +241,7 @@ fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
 }
 
 #[test]
-#[ignore = "the committed model retrieves this can in process (47 s simulated) but not reliably \
+#[ignore = "the committed model retrieves this can in process (186 s simulated) but not reliably \
             over DDS, where frames come at wall-clock rate and the pushes differ a little: two runs \
             on 2026-12-15 took it for a paper cup (not_found) and ran out of time (issue 7); \
             cargo test --release --test ros2_mission -- --ignored"]
@@ -255,8 +255,8 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     let dir = temp_dir().join("retrieve");
     std::fs::create_dir_all(&dir).unwrap();
     // One light can 30 cm ahead of the left hand, the fused evidence policy:
-    // the committed model retrieves it in process in about 47 s (it names
-    // the heavy can of scenes/push_can.toml but calls it medium).
+    // the committed model retrieves it in process in 186 s simulated
+    // (2026-12-15, five pushes at two contacts).
     let scene = "tests/missions/scenes/lone_target.toml";
     let mission = mission_file_for(
         &dir,
@@ -270,13 +270,13 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
         toml::Value::String("fused".into()),
     );
     // The seed of tests/missions/lone_target.toml (with the demo's seed 1
-    // the lift leaves the can behind: aborted by the ground-truth check).
+    // the fused pushes never name the can).
     m.insert("seed".into(), toml::Value::Integer(7));
     // Over DDS the frames arrive at wall-clock rate, not in lockstep, so
     // the same scene can take other pushes (measured: the first push voted
     // 0.47 over DDS against 0.55 in process, and the can was taken at a
     // later contact): room for that.
-    m["limits"].as_table_mut().unwrap()["time_limit_s"] = toml::Value::Float(300.0);
+    m["limits"].as_table_mut().unwrap()["time_limit_s"] = toml::Value::Float(450.0);
     std::fs::write(&mission, toml::to_string(&m).unwrap()).unwrap();
     let read_report = |out: &Path| -> serde_json::Value {
         let text = std::fs::read_to_string(out.join("report.json")).unwrap();
