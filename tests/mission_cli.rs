@@ -208,6 +208,33 @@ fn a_small_campaign_and_its_merged_shards_agree() {
         v
     };
     assert_eq!(strip(&w), strip(&m));
+    // A campaign killed after its first mission, in the middle of writing
+    // the second's line, resumes with the rest and ends with the same
+    // missions.
+    let journal = whole.join("missions.jsonl");
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let kept: Vec<&str> = text.lines().take(2).collect();
+    std::fs::write(
+        &journal,
+        format!("{}\n{{\"index\": 3, \"se", kept.join("\n")),
+    )
+    .unwrap();
+    std::fs::remove_file(whole.join("campaign.json")).unwrap();
+    let log = run(&["--out", whole.to_str().unwrap(), "--resume"]);
+    assert!(
+        log.contains("resuming: 1 of 4 missions already finished"),
+        "{log}"
+    );
+    assert!(
+        log.contains("missions.jsonl line 3"),
+        "the cut line is named: {log}"
+    );
+    assert_eq!(
+        log.lines().filter(|l| l.contains(" s simulated")).count(),
+        3,
+        "{log}"
+    );
+    assert_eq!(strip(&read(&whole)), strip(&w));
     for figure in [
         "success_rate.svg",
         "accuracy.svg",
