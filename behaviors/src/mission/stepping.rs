@@ -4,7 +4,7 @@
 
 use handsight_perception::{contact_onset, PushClassification, VoteOutcome};
 use handsight_robot::{Command, Hand, HandCommand, Twist};
-use nalgebra::Point3;
+use nalgebra::{Point3, Vector3};
 
 use super::world::{arm_of, ArmSlot, ArmTaskKind, BimanualKind};
 use super::{
@@ -225,6 +225,49 @@ fn step_arm<R>(
 
 /// Follows the arm's search lanes; stops and opens a contact when the hand
 /// meets an object that is not already marked.
+/// Whether the sweeping `hand` is blocked by something its skin does not
+/// feel: its wrist force (world frame) is more than
+/// `skills.sweep_block_force_n` off the baseline it has while sweeping
+/// without skin contact (updated here on such cycles). If so, the unit
+/// direction of that difference: the way the obstacle pushes the hand.
+/// Notes the start of each block.
+fn wrist_blocked(
+    w: &mut MissionWorld,
+    hand: Hand,
+    no_contact: bool,
+    dt_s: f64,
+) -> Option<Vector3<f64>> {
+    let h = &w.observation.hands[hand];
+    let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
+    let tau_s = w.spec.runtime.skin_baseline_tau_s;
+    let limit = w.spec.runtime.skills.sweep_block_force_n;
+    let off = w.wrist_free_n[hand].map_or_else(Vector3::zeros, |b| force - b);
+    let off_n = off.norm();
+    let blocked = off_n > limit;
+    if no_contact && !blocked {
+        let b = w.wrist_free_n[hand].get_or_insert(force);
+        *b += (force - *b) * (dt_s / tau_s).min(1.0);
+    }
+    // Noted once per stall time: backing off ends a block and the path
+    // may lead into it again.
+    let now = w.observation.time_s;
+    if blocked
+        && !w.blocked[hand]
+        && now - w.block_noted_s[hand] >= w.spec.runtime.skills.sweep_stall_s
+    {
+        w.block_noted_s[hand] = now;
+        let p = h.pose.position_m;
+        w.note(format!(
+            "{} hand blocked at {:?}: its wrist force is {off_n:.1} N off its free-sweep \
+             baseline with no skin force (skills.sweep_block_force_n = {limit} N): backing off",
+            hand.name(),
+            [p.x, p.y, p.z]
+        ));
+    }
+    w.blocked[hand] = blocked;
+    blocked.then(|| off / off_n)
+}
+
 /// A press this close to the hand's last press is the same one again, m.
 const PRESS_AGAIN_M: f64 = 0.03;
 
@@ -232,6 +275,7 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     let skills = w.spec.runtime.skills.clone();
     let regions = w.map.collision_regions();
     let set = &w.contact_sets[hand];
+    let set_is_empty = set.cells.is_empty();
     let cells = &w.observation.hands[hand].skin.cells;
     let mut fresh = Vec::new();
     let mut pressed = Vec::new();
@@ -361,6 +405,7 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
         w.arms[hand] = ArmSlot::Idle;
         return Ok(STOP);
     }
+    let blocked = wrist_blocked(w, hand, set_is_empty, dt_s);
     let pose = w.observation.hands[hand].pose;
     let stall_limit_s = skills.sweep_stall_s;
     let (best_m, stalled_s) = &mut w.sweep_progress[hand];
@@ -406,6 +451,16 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
             *best_m = f64::INFINITY;
             *stalled_s = 0.0;
             continue;
+        }
+        if let Some(away) = blocked {
+            // Back off along the force that blocks it (held still, the
+            // hand kept pressing and stayed blocked): no progress, so the
+            // stall rule gives the waypoint up.
+            command = HandCommand::Twist(Twist::new(
+                away * (0.5 * skills.sweep_speed_m_per_s),
+                Vector3::zeros(),
+            ));
+            break;
         }
         // Lane waypoints are 1 cm apart: sweep through them at full speed.
         command = HandCommand::Twist(move_through(

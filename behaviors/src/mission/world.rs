@@ -107,6 +107,14 @@ pub struct MissionWorld {
     pub sweep_progress: PerHand<(f64, f64)>,
     /// How long each sweeping hand has felt fresh contact without a pause, s.
     pub fresh_contact_s: PerHand<f64>,
+    /// Each hand's wrist force (world frame) while sweeping without skin
+    /// contact, low-passed with `runtime.skin_baseline_tau_s`: its weight
+    /// and the sensor's bias, against which a blocked hand shows.
+    pub wrist_free_n: PerHand<Option<Vector3<f64>>>,
+    /// Whether each sweeping hand is blocked now (for the note's edge).
+    pub blocked: PerHand<bool>,
+    /// When each hand's last block was noted, s.
+    pub block_noted_s: PerHand<f64>,
     /// When each sweeping hand last re-planned over a marked object it
     /// pressed (observation time, s).
     pub last_pass_over_s: PerHand<f64>,

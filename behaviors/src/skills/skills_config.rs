@@ -78,6 +78,14 @@ pub struct SkillsConfig {
     /// wrists' noise, 0.05 N a frame, averages to under 0.005 N over the
     /// hold).
     pub min_carried_load_n: f64,
+    /// A sweeping hand whose wrist force (world frame) is this far from
+    /// its free-sweep baseline is blocked by something its skin does not
+    /// feel (the wrist end and the box's edges carry no cells): it holds
+    /// still, and the stall rule gives the waypoint up, N. Free sweeps stay
+    /// within 5 N of the baseline (measured: p99.9 4.6 N over a whole
+    /// mission); a blocked hand's reading rose 30 N in 0.5 s before a
+    /// fingertip cell read 31 N in one frame.
+    pub sweep_block_force_n: f64,
 }
 
 impl Default for SkillsConfig {
@@ -107,6 +115,7 @@ impl Default for SkillsConfig {
             guard_wrist_force_n: 28.0,
             approach_touch_force_n: 1.0,
             min_carried_load_n: 0.05,
+            sweep_block_force_n: 8.0,
         }
     }
 }
@@ -142,6 +151,7 @@ impl SkillsConfig {
                 1000.0,
             ),
             ("min_carried_load_n", self.min_carried_load_n, 100.0),
+            ("sweep_block_force_n", self.sweep_block_force_n, 1000.0),
         ];
         for (name, v, max) in positive {
             if !(v.is_finite() && v > 0.0 && v <= max) {
