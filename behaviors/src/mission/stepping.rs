@@ -223,8 +223,6 @@ fn step_arm<R>(
     }
 }
 
-/// Follows the arm's search lanes; stops and opens a contact when the hand
-/// meets an object that is not already marked.
 /// Whether the sweeping `hand` is blocked by something its skin does not
 /// feel: its wrist force (world frame) is more than
 /// `skills.sweep_block_force_n` off the baseline it has while sweeping
@@ -271,6 +269,8 @@ fn wrist_blocked(
 /// A press this close to the hand's last press is the same one again, m.
 const PRESS_AGAIN_M: f64 = 0.03;
 
+/// Follows the arm's search lanes; stops and opens a contact when the hand
+/// meets an object that is not already marked.
 fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, MissionError> {
     let skills = w.spec.runtime.skills.clone();
     let regions = w.map.collision_regions();
