@@ -43,48 +43,38 @@ mod tests {
     use super::*;
     use crate::{CalibratedClassifier, CalibratedConfig, Label, WeightClass};
 
+    /// `frames` of every cell, all modalities, the default windowing and
+    /// contact thresholds, through `classifier`.
+    fn classify(c: &mut CalibratedClassifier, frames: &[FrameFeatures]) -> PushClassification {
+        classify_push(
+            c,
+            frames,
+            [true; CELLS],
+            Availability::all(),
+            &WindowingConfig::default(),
+            &ContactConfig::default(),
+        )
+        .unwrap()
+    }
+
     #[test]
     fn a_push_is_windowed_classified_and_voted() {
         let mut c = CalibratedClassifier::new(CalibratedConfig::default(), 1).unwrap();
         c.set_truth(Label::new(5, WeightClass::Medium).unwrap())
             .unwrap();
         let frames = vec![FrameFeatures::default(); 200];
-        let r = classify_push(
-            &mut c,
-            &frames,
-            [true; CELLS],
-            Availability::all(),
-            &WindowingConfig::default(),
-            &ContactConfig::default(),
-        )
-        .unwrap();
+        let r = classify(&mut c, &frames);
         assert_eq!(r.posteriors.len(), 3);
         let v = r.vote.vote().unwrap();
         assert_eq!((v.object.votes, v.object.windows), (3, 3));
-        let short = classify_push(
-            &mut c,
-            &frames[..99],
-            [true; CELLS],
-            Availability::all(),
-            &WindowingConfig::default(),
-            &ContactConfig::default(),
-        )
-        .unwrap();
+        let short = classify(&mut c, &frames[..99]);
         assert_eq!(short.vote, VoteOutcome::NoWindows);
         assert!(short.posteriors.is_empty());
         // 200 frames, the skin first feels something at frame 120: the 80
         // frames from there are shorter than a window.
         let mut late = frames.clone();
         late[120].raw_skin[CELLS] = 1.0;
-        let r = classify_push(
-            &mut c,
-            &late,
-            [true; CELLS],
-            Availability::all(),
-            &WindowingConfig::default(),
-            &ContactConfig::default(),
-        )
-        .unwrap();
+        let r = classify(&mut c, &late);
         assert_eq!(r.vote, VoteOutcome::NoWindows, "windows start at the onset");
     }
 }
