@@ -9,7 +9,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::connector::{connect, CentreBounds};
 use crate::keep_out::route_around;
-use crate::lift_profile::{arc_lengths, Footprint};
+use crate::lift_profile::{arc_lengths, check_lift_limit, Footprint};
 use crate::reachability::Reach;
 use crate::search_path::{mark_swept, plan_search_path, PathContext};
 use crate::zigzag::{arm_yaw, check_path, footprint, lane_layout, lane_polyline, sweep_z};
@@ -86,7 +86,8 @@ pub struct ArmSearch {
     work_s: Vec<f64>,
     /// The lanes' y (candidate lines for gap passes).
     lane_ys: Vec<f64>,
-    /// Columns this arm must never enter (the other arm's stopped hand).
+    /// Columns this arm must never enter: the other arm's stopped hand, and
+    /// collision regions too tall to pass over (`zigzag.max_lift_m`).
     keep_outs: Vec<CollisionRegion>,
     /// Each keep-out grown for the hand centre, as the lanes go round it.
     keep_out_rects: Vec<(Point2<f64>, Point2<f64>)>,
@@ -141,8 +142,46 @@ impl ArmSearch {
             stopped: false,
             responsible: vec![arm],
         };
-        s.waypoints = s.lane_path(&map.collision_regions())?;
+        let regions = s.keep_out_too_tall(&map.collision_regions());
+        s.waypoints = s.lane_path(&regions)?;
         Ok(s)
+    }
+
+    /// `regions` less those too tall to pass over, which become keep-outs
+    /// (once each): the lanes go round a region whose top needs the hand
+    /// higher than `zigzag.max_lift_m`, rather than the whole search ending
+    /// at it, and its columns count as unreachable.
+    fn keep_out_too_tall(&mut self, regions: &[CollisionRegion]) -> Vec<CollisionRegion> {
+        let mut passable = Vec::with_capacity(regions.len());
+        for (i, r) in regions.iter().enumerate() {
+            if check_lift_limit(i, r, self.sweep_z_m, &self.footprint, &self.cfg.zigzag).is_ok() {
+                passable.push(*r);
+            } else if !self.keep_outs.iter().any(|k| contains_xy(k, r)) {
+                self.add_keep_out(*r);
+            }
+        }
+        passable
+    }
+
+    /// Makes `keep_out` a keep-out: the remaining lanes are routed round it
+    /// (grown by the hand's footprint and twice the lift clearance) and
+    /// their progress starts again from the hand's place on them.
+    fn add_keep_out(&mut self, keep_out: CollisionRegion) {
+        let g = &self.footprint;
+        let c = 2.0 * self.cfg.zigzag.lift_clearance_m;
+        let lo = Point2::new(
+            keep_out.min_m.x - g.half_x_m - c,
+            keep_out.min_m.y - g.half_y_m - c,
+        );
+        let hi = Point2::new(
+            keep_out.max_m.x + g.half_x_m + c,
+            keep_out.max_m.y + g.half_y_m + c,
+        );
+        self.work = route_around(&self.remaining_work(), &lo, &hi, &self.bounds);
+        self.work_s = arc_lengths(&self.work);
+        self.progress_s = 0.0;
+        self.keep_outs.push(keep_out);
+        self.keep_out_rects.push((lo, hi));
     }
 
     /// Which arm.
@@ -233,6 +272,8 @@ impl ArmSearch {
         }
         CollisionRegion::validate_all(regions)?;
         self.last_reached = None;
+        let passable = self.keep_out_too_tall(regions);
+        let regions = passable.as_slice();
         let lanes = self.lane_path(regions)?;
         let Some(first) = lanes.first() else {
             self.waypoints = Vec::new();
@@ -405,21 +446,10 @@ impl ArmSearch {
             lo: self.bounds.lo.inf(&other.bounds.lo),
             hi: self.bounds.hi.sup(&other.bounds.hi),
         };
-        let g = &self.footprint;
-        let c = 2.0 * self.cfg.zigzag.lift_clearance_m;
-        let lo = Point2::new(
-            keep_out.min_m.x - g.half_x_m - c,
-            keep_out.min_m.y - g.half_y_m - c,
-        );
-        let hi = Point2::new(
-            keep_out.max_m.x + g.half_x_m + c,
-            keep_out.max_m.y + g.half_y_m + c,
-        );
-        self.work = route_around(&work, &lo, &hi, &self.bounds);
+        self.work = work;
         self.work_s = arc_lengths(&self.work);
         self.progress_s = 0.0;
-        self.keep_outs.push(keep_out);
-        self.keep_out_rects.push((lo, hi));
+        self.add_keep_out(keep_out);
         self.responsible.push(other.arm);
         self.replan(hand_m, &map.collision_regions())
     }
@@ -521,4 +551,14 @@ impl BimanualSearch {
             BimanualStatus::Searching
         }
     }
+}
+
+/// Whether `outer`'s footprint holds `inner`'s (the same too-tall region
+/// met again, or one already inside a keep-out).
+fn contains_xy(outer: &CollisionRegion, inner: &CollisionRegion) -> bool {
+    const TOLERANCE_M: f64 = 1e-9;
+    outer.min_m.x <= inner.min_m.x + TOLERANCE_M
+        && outer.min_m.y <= inner.min_m.y + TOLERANCE_M
+        && outer.max_m.x >= inner.max_m.x - TOLERANCE_M
+        && outer.max_m.y >= inner.max_m.y - TOLERANCE_M
 }

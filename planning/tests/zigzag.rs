@@ -465,6 +465,62 @@ fn an_obstacle_too_tall_to_pass_over_is_a_clear_error() {
 }
 
 #[test]
+fn a_search_goes_round_an_obstacle_too_tall_to_pass_over_and_covers_the_rest() {
+    let c = cfg();
+    let mut m = map();
+    // Felt up to 0.31 m (above the map's ceiling): passing over it needs
+    // the hand's bottom higher than zigzag.max_lift_m.
+    label_box(
+        &mut m,
+        [0.55, 0.25],
+        [0.04, 0.03],
+        c.zigzag.max_lift_m + 0.01,
+        false,
+    );
+    let regions = m.collision_regions();
+    assert!(regions[0].max_m.z > c.zigzag.max_lift_m);
+    let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
+    assert_clear_of(s.waypoints(), &regions);
+    // Never over it either: the lanes go round.
+    let over = |w: &PathPoint| {
+        let p = w.position_m;
+        p.x > regions[0].min_m.x
+            && p.x < regions[0].max_m.x
+            && p.y > regions[0].min_m.y
+            && p.y < regions[0].max_m.y
+    };
+    assert!(!s.waypoints().iter().any(over));
+    assert_inside(s.waypoints(), &m.arm_region(Arm::Left));
+    // Re-planning from halfway (as after a push elsewhere) keeps going round.
+    let q = s.hand_rotation();
+    let mut last: Option<Point3<f64>> = None;
+    for _ in 0..s.waypoints().len() / 2 {
+        let here = Point3::from(s.next_pose().unwrap().translation.vector);
+        m.integrate(&[sweep_frame(&last.unwrap_or(here), &here, &q)])
+            .unwrap();
+        last = Some(here);
+        s.advance();
+    }
+    let hand = last.unwrap();
+    s.replan(&hand, &regions).unwrap();
+    assert!(!s.waypoints().iter().any(over));
+    run(&mut s, &mut m, Some(hand));
+    // Everything but the region's columns, their margin and the gap
+    // between it and the border is explored (the search's own rule, which
+    // knows its keep-outs).
+    let coverage = s.coverage(&m);
+    eprintln!("one too-tall box: {coverage:?}");
+    assert!(coverage.unreachable > 0);
+
+    assert!(coverage.fraction() >= 0.99, "{coverage:?}");
+    assert!(
+        matches!(s.status(&m), SearchStatus::Done { .. }),
+        "{:?}",
+        s.status(&m)
+    );
+}
+
+#[test]
 fn a_malformed_collision_region_is_an_error() {
     let c = cfg();
     let m = map();
