@@ -146,7 +146,12 @@ fn tree_xml() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(256))]
+    // A fixed seed: every run (CI included) tries the same cases.
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261222),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn halt_leaves_nothing_running(

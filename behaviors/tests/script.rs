@@ -885,7 +885,12 @@ fn gen_strategy() -> impl Strategy<Value = Gen> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(512))]
+    // A fixed seed: every run (CI included) tries the same cases.
+    #![proptest_config(ProptestConfig {
+        cases: 512,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261223),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn parse_never_panics_on_any_string(source in "\\PC{0,64}") {

@@ -73,7 +73,12 @@ fn assert_prefix(read: &[RecordedMessage], full: &[RecordedMessage]) {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 96, ..ProptestConfig::default() })]
+    // A fixed seed: every run (CI included) tries the same cases.
+    #![proptest_config(ProptestConfig {
+        cases: 96,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261226),
+        ..ProptestConfig::default()
+    })]
 
     /// Uncompressed chunks: a cut at byte k yields exactly the messages
     /// whose records end at or before k.

@@ -236,7 +236,12 @@ fn one_input_gives_one_file_bit_for_bit() {
 }
 
 proptest::proptest! {
-    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(48))]
+    // A fixed seed: every run (CI included) tries the same cases.
+    #![proptest_config(proptest::prelude::ProptestConfig {
+        cases: 48,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261225),
+        ..proptest::prelude::ProptestConfig::default()
+    })]
 
     /// Cut anywhere: no panic, and what is read is a prefix of what was
     /// written, frame for frame.

@@ -425,7 +425,12 @@ fn random_grasp() -> impl Strategy<Value = GraspProblem> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(96))]
+    // A fixed seed: every run (CI included) tries the same cases.
+    #![proptest_config(ProptestConfig {
+        cases: 96,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261224),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn solved_forces_are_in_equilibrium_inside_cones_and_bounds(problem in random_grasp()) {

@@ -114,7 +114,12 @@ fn check(m: &VoxelMap, shadow: &Shadow) -> Result<(), TestCaseError> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+    // A fixed seed: every run (CI included) tries the same cases.
+    #![proptest_config(ProptestConfig {
+        cases: 64,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(20261221),
+        ..ProptestConfig::default()
+    })]
 
     /// Random frame sequences never turn a contact voxel free, never make a
     /// voxel contact without a contact point, keep column heights exact, and
