@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{cfg, execute, label_box, map, pose, run, sweep_frame};
+use common::{cfg, execute, label_box, map, pose, run, run_for, sweep_frame};
 use handsight_planning::{
     lane_layout, plan_zigzag, Arm, ArmSearch, BimanualSearch, BimanualStatus, CollisionRegion,
     PathPoint, SearchStatus, VoxelMap,
@@ -492,16 +492,8 @@ fn a_search_goes_round_an_obstacle_too_tall_to_pass_over_and_covers_the_rest() {
     assert!(!s.waypoints().iter().any(over));
     assert_inside(s.waypoints(), &m.arm_region(Arm::Left));
     // Re-planning from halfway (as after a push elsewhere) keeps going round.
-    let q = s.hand_rotation();
-    let mut last: Option<Point3<f64>> = None;
-    for _ in 0..s.waypoints().len() / 2 {
-        let here = Point3::from(s.next_pose().unwrap().translation.vector);
-        m.integrate(&[sweep_frame(&last.unwrap_or(here), &here, &q)])
-            .unwrap();
-        last = Some(here);
-        s.advance();
-    }
-    let hand = last.unwrap();
+    let half = s.waypoints().len() / 2;
+    let hand = run_for(&mut s, &mut m, None, half).1.unwrap();
     s.replan(&hand, &regions).unwrap();
     assert!(!s.waypoints().iter().any(over));
     run(&mut s, &mut m, Some(hand));
@@ -511,7 +503,6 @@ fn a_search_goes_round_an_obstacle_too_tall_to_pass_over_and_covers_the_rest() {
     let coverage = s.coverage(&m);
     eprintln!("one too-tall box: {coverage:?}");
     assert!(coverage.unreachable > 0);
-
     assert!(coverage.fraction() >= 0.99, "{coverage:?}");
     assert!(
         matches!(s.status(&m), SearchStatus::Done { .. }),

@@ -105,10 +105,21 @@ pub fn label_box(m: &mut VoxelMap, centre: [f64; 2], half: [f64; 2], height: f64
 
 /// Drives a search to its end, integrating the hand's sweep.
 pub fn run(search: &mut ArmSearch, m: &mut VoxelMap, from: Option<Point3<f64>>) -> usize {
+    run_for(search, m, from, usize::MAX).0
+}
+
+/// Drives a search for at most `max_steps` waypoints, integrating the
+/// hand's sweep: the steps taken and the last waypoint reached.
+pub fn run_for(
+    search: &mut ArmSearch,
+    m: &mut VoxelMap,
+    from: Option<Point3<f64>>,
+    max_steps: usize,
+) -> (usize, Option<Point3<f64>>) {
     let q = search.hand_rotation();
     let mut last = from;
     let mut steps = 0;
-    while let Some(p) = search.next_pose() {
+    while let Some(p) = search.next_pose().filter(|_| steps < max_steps) {
         let here = Point3::from(p.translation.vector);
         let prev = last.unwrap_or(here);
         m.integrate(&[sweep_frame(&prev, &here, &q)]).unwrap();
@@ -116,5 +127,5 @@ pub fn run(search: &mut ArmSearch, m: &mut VoxelMap, from: Option<Point3<f64>>) 
         search.advance();
         steps += 1;
     }
-    steps
+    (steps, last)
 }
