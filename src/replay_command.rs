@@ -10,9 +10,10 @@ use std::process::ExitCode;
 
 use anyhow::Context;
 use clap::Args;
-use handsight_behaviors::mission::SkinBaseline;
+use handsight_behaviors::mission::{BaselineSettings, SensorBaseline, WristTare};
 use handsight_bridge::mcap::sample::{write_sample_mission, write_sample_robot_boundary};
 use handsight_bridge::mcap::{summarize, Recorder, RecorderOptions, RecordingReader};
+use handsight_control::ToolGravity;
 use handsight_robot::Observation;
 
 use crate::recording::rerun_perception::{
@@ -133,28 +134,7 @@ fn rerun(args: &ReplayArgs) -> anyhow::Result<RerunReport> {
             None => metadata.classifier.clone().unwrap_or_default(),
         }
     );
-    let tau_s = args
-        .skin_baseline_tau_s
-        .or_else(|| metadata.runtime_number("skin_baseline_tau_s"));
-    let rate_hz = metadata.runtime_number("rate_hz");
-    let mut baseline = match (tau_s, rate_hz) {
-        (Some(tau_s), Some(rate_hz)) => {
-            if !(tau_s.is_finite() && tau_s > 0.0 && rate_hz.is_finite() && rate_hz > 0.0) {
-                anyhow::bail!(
-                    "{file}: skin baseline tau {tau_s} s at {rate_hz} Hz: both must be finite and > 0"
-                );
-            }
-            outln!("{file}: skin force baseline tau {tau_s} s at {rate_hz} Hz, as the mission");
-            Some((SkinBaseline::new(tau_s), 1.0 / rate_hz))
-        }
-        _ => {
-            outln!(
-                "{file}: no skin force baseline (the recording names no skin_baseline_tau_s and \
-                 --skin-baseline-tau-s is not given): frames are classified as recorded"
-            );
-            None
-        }
-    };
+    let mut baseline = recorded_baseline(&metadata, args.skin_baseline_tau_s, &file)?;
     let mut correct = |obs: Observation| match baseline.as_mut() {
         Some((filter, dt_s)) => {
             let mut out = Observation::default();
@@ -203,4 +183,70 @@ fn write_sample(args: &ReplayArgs) -> anyhow::Result<u64> {
     .with_context(|| format!("writing {}", args.file.display()))?;
     recorder.finish()?;
     Ok(count)
+}
+
+/// The sensor baselines the recorded mission corrected its frames with
+/// (skin forces, wrist tare), read from its runtime configuration, and its
+/// control period; `None` when the recording names no skin baseline time
+/// constant and `tau_override_s` gives none. A recording made before a
+/// setting existed gets the behaviour it was made with: no free distance
+/// (a cell is free only when it sees nothing) and no wrist tare.
+fn recorded_baseline(
+    metadata: &RecordingMetadata,
+    tau_override_s: Option<f64>,
+    file: &str,
+) -> anyhow::Result<Option<(SensorBaseline, f64)>> {
+    let tau_s = tau_override_s.or_else(|| metadata.runtime_number("skin_baseline_tau_s"));
+    let rate_hz = metadata.runtime_number("rate_hz");
+    let (Some(tau_s), Some(rate_hz)) = (tau_s, rate_hz) else {
+        outln!(
+            "{file}: no sensor baselines (the recording names no skin_baseline_tau_s and \
+             --skin-baseline-tau-s is not given): frames are classified as recorded"
+        );
+        return Ok(None);
+    };
+    if !(tau_s.is_finite() && tau_s > 0.0 && rate_hz.is_finite() && rate_hz > 0.0) {
+        anyhow::bail!(
+            "{file}: skin baseline tau {tau_s} s at {rate_hz} Hz: both must be finite and > 0"
+        );
+    }
+    let free_distance_m = metadata
+        .runtime_number("skin_free_distance_m")
+        .unwrap_or(f64::INFINITY);
+    let tare = metadata
+        .runtime
+        .get("wrist_tare")
+        .and_then(toml::Value::as_bool);
+    let wrist_tare = match tare {
+        Some(true) => {
+            let outlier_n = metadata
+                .runtime_number("wrist_tare_outlier_n")
+                .with_context(|| {
+                    format!("{file}: runtime.wrist_tare without wrist_tare_outlier_n")
+                })?;
+            let tool_gravity: ToolGravity = metadata
+                .runtime
+                .get("tool_gravity")
+                .cloned()
+                .with_context(|| format!("{file}: runtime.wrist_tare without tool_gravity"))?
+                .try_into()
+                .with_context(|| format!("{file}: runtime.tool_gravity"))?;
+            Some(WristTare {
+                outlier_n,
+                tool_gravity,
+            })
+        }
+        _ => None,
+    };
+    outln!(
+        "{file}: skin force baseline tau {tau_s} s at {rate_hz} Hz, free beyond {free_distance_m} m, \
+         wrist tare {}, as the mission",
+        if wrist_tare.is_some() { "on" } else { "off" }
+    );
+    let settings = BaselineSettings {
+        tau_s,
+        free_distance_m,
+        wrist_tare,
+    };
+    Ok(Some((SensorBaseline::new(settings), 1.0 / rate_hz)))
 }

@@ -70,9 +70,9 @@ pub struct DatasetConfig {
     /// others lead with the palm (+x). The hand keeps the mission's lane
     /// orientation (palm forward) either way.
     pub back_sweep_share: f64,
-    /// Time constant of the per-cell skin force baseline, s: the
-    /// recordings hold baseline-corrected skin forces, as the mission's
-    /// classifier sees them (`behaviors::mission::SkinBaseline`, the
+    /// Time constant of the sensor baselines, s: the recordings hold
+    /// baseline-corrected skin forces and a tared wrist, as the mission's
+    /// classifier sees them (`behaviors::mission::SensorBaseline`, the
     /// mission runtime's default).
     pub skin_baseline_tau_s: f64,
     /// Object centres are drawn in this table-plane box `[[x0, y0], [x1, y1]]`, m.

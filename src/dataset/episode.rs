@@ -8,15 +8,17 @@
 //! (`RepushPlanner`), and both hands squeeze the object (the mission's
 //! `VerificationSqueeze`, placed from the simulator's truth). A negative
 //! recording has no object: pushes into empty space and a push pressing the
-//! table. The skin forces are corrected by the mission's per-cell baseline
-//! (`SkinBaseline`) before anything reads them, and recorded corrected.
+//! table. The skin forces and the wrist wrench are corrected by the
+//! mission's sensor baselines (`SensorBaseline`: per-cell skin offsets, the
+//! wrist F/T bias tared in free space, with the mission runtime's default
+//! settings) before anything reads them, and recorded corrected.
 //! A segment's span is its skill's recorded trajectory (the frames the
 //! mission would classify); every segment's frames are written to MCAP.
 
 use std::path::Path;
 
 use anyhow::Context;
-use handsight_behaviors::mission::{RuntimeConfig, SkinBaseline};
+use handsight_behaviors::mission::{BaselineSettings, RuntimeConfig, SensorBaseline};
 use handsight_behaviors::skills::{PushSkill, SkillStatus, SkillsConfig, VerificationSqueeze};
 use handsight_perception::{detect_contacts, ObjectCentreEstimator, NEGATIVE_OBJECT};
 use handsight_planning::{
@@ -57,7 +59,7 @@ struct Driver<'a> {
     raw: Observation,
     /// `raw` with the skin baseline subtracted: what everything reads.
     obs: Observation,
-    baseline: SkinBaseline,
+    baseline: SensorBaseline,
     /// The mission runtime's default skill parameters.
     skills: SkillsConfig,
     writer: RecordingWriter,
@@ -345,7 +347,10 @@ pub fn run_episode(
     let mut d = Driver {
         raw: Observation::new(0.0, PerHand::default()),
         obs: Observation::new(0.0, PerHand::default()),
-        baseline: SkinBaseline::new(configs.dataset.skin_baseline_tau_s),
+        baseline: SensorBaseline::new(BaselineSettings {
+            tau_s: configs.dataset.skin_baseline_tau_s,
+            ..BaselineSettings::from_runtime(&RuntimeConfig::default())
+        }),
         skills: RuntimeConfig::default().skills,
         robot,
         writer,

@@ -5,8 +5,8 @@
 use std::path::{Path, PathBuf};
 
 use handsight_behaviors::mission::{
-    BeliefEvent, BeliefStage, ClassName, CycleRecord, MissionOutcome, MissionPhase, MissionReport,
-    MissionSpec, PerArm, RuntimeConfig, SafetyLimits, SkinBaseline,
+    BaselineSettings, BeliefEvent, BeliefStage, ClassName, CycleRecord, MissionOutcome,
+    MissionPhase, MissionReport, MissionSpec, PerArm, RuntimeConfig, SafetyLimits, SensorBaseline,
 };
 use handsight_behaviors::tree::{NodeStatus, TransitionRecord};
 use handsight_bridge::mcap::msgs::handsight_msgs::ClassifierBelief;
@@ -482,7 +482,10 @@ fn the_rerun_applies_the_skin_baseline_the_mission_classified_with() {
     let mut classifier = saved_model(&model, &frames[20..170], &config);
     let name = format!("learned:{}", model.display());
     let baseline = |tau_s: f64| {
-        let mut filter = SkinBaseline::new(tau_s);
+        let mut filter = SensorBaseline::new(BaselineSettings {
+            tau_s,
+            ..BaselineSettings::from_runtime(&RuntimeConfig::default())
+        });
         move |obs: Observation| {
             let mut out = Observation::default();
             filter.correct(&obs, 0.01, &mut out);

@@ -18,7 +18,7 @@ mod resume_sweep;
 mod runtime;
 mod runtime_config;
 mod safety;
-mod skin_baseline;
+mod sensor_baseline;
 mod spec;
 mod stepping;
 mod world;
@@ -36,7 +36,7 @@ pub use report_builder::{class_name, policy_name};
 pub use runtime::Mission;
 pub use runtime_config::RuntimeConfig;
 pub use safety::{check_limits, inside_workspace, Peaks};
-pub use skin_baseline::SkinBaseline;
+pub use sensor_baseline::{BaselineSettings, SensorBaseline, WristTare};
 pub use spec::{MissionSpec, SafetyLimits};
 pub use world::{
     arm_of, ArmSlot, ArmTask, ArmTaskKind, BimanualKind, BimanualTask, MissionHandle, MissionWorld,

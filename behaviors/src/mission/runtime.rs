@@ -16,7 +16,7 @@ use super::stepping::step_skills;
 use super::world::{MissionHandle, MissionWorld, MISSION_HANDLE_KEY};
 use super::{
     CycleRecord, MissionClassifier, MissionError, MissionOutcome, MissionPhase, MissionReport,
-    MissionSpec, SkinBaseline,
+    MissionSpec, SensorBaseline,
 };
 
 use crate::skills::{planner_pose, safe_stop};
@@ -42,7 +42,7 @@ pub struct Mission<R: Robot> {
     pub(super) paths: PerHand<Vec<[f64; 2]>>,
     pub(super) path_length_m: PerHand<f64>,
     last_position: PerHand<Option<Vector3<f64>>>,
-    baseline: SkinBaseline,
+    baseline: SensorBaseline,
     corrected: Observation,
 }
 
@@ -170,7 +170,7 @@ impl<R: Robot> Mission<R> {
             coverage: PerHand::default(),
             pushes: 0,
         };
-        let baseline = SkinBaseline::new(spec.runtime.skin_baseline_tau_s);
+        let baseline = SensorBaseline::from_runtime(&spec.runtime);
         Ok(Self {
             spec,
             robot,
@@ -287,7 +287,7 @@ impl<R: Robot> Mission<R> {
     }
 
     /// Contacts, map and the world's observation use the baseline-corrected
-    /// skin; the record and the point cloud keep the robot's readings.
+    /// skin and the tared wrist; the record and the point cloud keep the robot's readings.
     fn perceive(&mut self) -> Result<(), MissionError> {
         let obs = &self.corrected;
         let handle = self.world.clone();

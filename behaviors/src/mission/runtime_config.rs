@@ -4,6 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use handsight_control::ToolGravity;
+
 use crate::skills::SkillsConfig;
 
 /// Task-layer parameters, from paper 003 where it gives them.
@@ -32,8 +34,23 @@ pub struct RuntimeConfig {
     pub encounter_persist_s: f64,
     /// Time constant of the per-cell skin force baselines, s: while a cell
     /// sees no surface its reading is taken as its offset and followed
-    /// with this time constant (see `SkinBaseline`).
+    /// with this time constant (see `SensorBaseline`); the wrist F/T bias
+    /// follows with the same time constant.
     pub skin_baseline_tau_s: f64,
+    /// A cell whose proximity sees no surface nearer than this cannot be
+    /// touched: its force baseline follows its reading, m (the simulated
+    /// skin's force spreads over 8 mm; the fingertips see the table about
+    /// 2.5 cm below while sweeping). A hand all of whose cells are so is in
+    /// free space, and its wrist bias follows.
+    pub skin_free_distance_m: f64,
+    /// Tare the wrist F/T in free space (see `SensorBaseline`): its
+    /// readings have the bias taken out, the tool's weight left in.
+    pub wrist_tare: bool,
+    /// A free wrist reading this far from the tared weight is not taken
+    /// into the bias, N (something the skin does not see is pushing).
+    pub wrist_tare_outlier_n: f64,
+    /// The hand below the wrist sensor: the weight a free wrist reads.
+    pub tool_gravity: ToolGravity,
     /// A sweep meeting an object whose contact points' mean lies this close
     /// (table plane) to a known contact's estimated centre meets that
     /// contact's object again, m (not in the paper: it pushes each object
@@ -74,6 +91,10 @@ impl Default for RuntimeConfig {
             encounter_force_n: 0.3,
             encounter_persist_s: 0.2,
             skin_baseline_tau_s: 2.0,
+            skin_free_distance_m: 0.015,
+            wrist_tare: true,
+            wrist_tare_outlier_n: 2.0,
+            tool_gravity: ToolGravity::default(),
             same_object_radius_m: 0.07,
             max_verification_attempts: 2,
             max_revisits: 2,
@@ -125,6 +146,20 @@ impl RuntimeConfig {
                 0.0,
                 false,
                 3600.0,
+            ),
+            (
+                "skin_free_distance_m",
+                self.skin_free_distance_m,
+                0.0,
+                true,
+                1.0,
+            ),
+            (
+                "wrist_tare_outlier_n",
+                self.wrist_tare_outlier_n,
+                0.0,
+                false,
+                100.0,
             ),
             (
                 "same_object_radius_m",
@@ -179,6 +214,9 @@ impl RuntimeConfig {
                 });
             }
         }
+        self.tool_gravity
+            .validate("runtime.tool_gravity")
+            .map_err(|e| e.to_string())?;
         self.skills.validate().map_err(|e| e.to_string())
     }
 }
@@ -207,6 +245,11 @@ mod tests {
             bad(|c| c.encounter_persist_s = f64::NAN),
             "runtime.encounter_persist_s = NaN: must be in [0, 10]"
         );
+        assert_eq!(
+            bad(|c| c.skin_free_distance_m = 2.0),
+            "runtime.skin_free_distance_m = 2: must be in [0, 1]"
+        );
+        assert!(bad(|c| c.tool_gravity.mass_kg = -1.0).contains("runtime.tool_gravity.mass_kg"));
         assert_eq!(
             bad(|c| c.max_repushes = 11),
             "runtime.max_repushes = 11: must be in 0..=10"
