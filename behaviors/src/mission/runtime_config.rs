@@ -49,7 +49,10 @@ pub struct RuntimeConfig {
     /// A free wrist reading this far from the tared weight is not taken
     /// into the bias, N (something the skin does not see is pushing).
     pub wrist_tare_outlier_n: f64,
-    /// The hand below the wrist sensor: the weight a free wrist reads.
+    /// The hand below the wrist sensor: the weight a free wrist reads. The
+    /// default is the simulated hand (`[hands] mass_kg` 0.8 of
+    /// `configs/sim.toml`, whose wrist reads its weight as a force at the
+    /// sensor, with no moment); identify the real hand's on the robot.
     pub tool_gravity: ToolGravity,
     /// A sweep meeting an object whose contact points' mean lies this close
     /// (table plane) to a known contact's estimated centre meets that
@@ -94,7 +97,10 @@ impl Default for RuntimeConfig {
             skin_free_distance_m: 0.015,
             wrist_tare: true,
             wrist_tare_outlier_n: 2.0,
-            tool_gravity: ToolGravity::default(),
+            tool_gravity: ToolGravity {
+                centre_of_mass_m: [0.0; 3],
+                ..ToolGravity::default()
+            },
             same_object_radius_m: 0.07,
             max_verification_attempts: 2,
             max_revisits: 2,
