@@ -206,6 +206,12 @@ impl Default for PushConfig {
 pub struct GraspConfig {
     /// The hands start this far outside their grasp poses, along the axis.
     pub approach_distance_m: f64,
+    /// When no axis is free of collision regions at `approach_distance_m`,
+    /// approaches 1 cm shorter each are tried, down to this (retreats no
+    /// longer than the approach): in clutter a neighbour's region often
+    /// lies within the full approach of the target's only free sides.
+    /// Equal to `approach_distance_m`: only the full approach.
+    pub min_approach_distance_m: f64,
     /// After releasing, the hands back off this far along the axis.
     pub retreat_distance_m: f64,
     /// Candidate grasp axes in the table plane are this far apart.
@@ -233,6 +239,7 @@ impl Default for GraspConfig {
     fn default() -> Self {
         Self {
             approach_distance_m: 0.10,
+            min_approach_distance_m: 0.03,
             retreat_distance_m: 0.10,
             axis_search_step_rad: 5.0_f64.to_radians(),
             min_axis_lateral_component: 0.5,
@@ -479,6 +486,13 @@ impl GraspConfig {
     /// Checks every field.
     pub fn validate(&self) -> Result<(), PlanningError> {
         positive("grasp.approach_distance_m", self.approach_distance_m)?;
+        check(
+            "grasp.min_approach_distance_m",
+            self.min_approach_distance_m,
+            self.min_approach_distance_m > 0.0
+                && self.min_approach_distance_m <= self.approach_distance_m,
+            "(0, grasp.approach_distance_m]",
+        )?;
         non_negative("grasp.retreat_distance_m", self.retreat_distance_m)?;
         check(
             "grasp.axis_search_step_rad",

@@ -11,7 +11,10 @@
 //! hand to stay left, the width is within reach of the two hands, every
 //! pose is inside its arm's reach box, and neither hand, moving in from its
 //! approach pose or out to its retreat pose, touches a collision region
-//! (checked with parry).
+//! (checked with parry). When every axis collides at the configured
+//! approach distance, shorter approaches are tried (1 cm less each, down
+//! to `min_approach_distance_m`): the hands then come down nearer the
+//! object, between it and its neighbours.
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, Unit, UnitQuaternion, Vector3};
 
@@ -89,6 +92,22 @@ fn pose(position: Point3<f64>, palm_normal: &Vector3<f64>) -> Isometry3<f64> {
     )
 }
 
+/// The approach distances tried, longest first: the configured one, then
+/// 1 cm shorter each down to `min_approach_distance_m`.
+fn approach_distances_m(g: &GraspConfig) -> Vec<f64> {
+    const STEP_M: f64 = 0.01;
+    let mut out = vec![g.approach_distance_m];
+    let mut d = g.approach_distance_m - STEP_M;
+    while d > g.min_approach_distance_m + 1e-9 {
+        out.push(d);
+        d -= STEP_M;
+    }
+    if g.min_approach_distance_m < g.approach_distance_m {
+        out.push(g.min_approach_distance_m);
+    }
+    out
+}
+
 /// Synthesises a bimanual grasp of the object whose accumulated contact
 /// points are `cloud`, avoiding `regions` (leave the object's own region
 /// out), on a table at `table_z_m`.
@@ -147,69 +166,81 @@ pub fn synthesize_bimanual_grasp(
             (lo.min(p.z), hi.max(p.z))
         });
     let z = ((z_lo + z_hi) / 2.0).max(table_z_m + hand.half_extents_m.z + g.table_clearance_m);
+    // The full approach first; shorter ones only when no axis is feasible
+    // there. The rejections reported are the last (shortest) pass's.
     let mut why = GraspRejections::default();
-    for (width, _, u) in candidates {
-        if u.y < g.min_axis_lateral_component {
-            why.not_lateral += 1;
-            continue;
-        }
-        if width > g.max_object_width_m {
-            why.too_wide += 1;
-            continue;
-        }
-        let v = Vector3::new(-u.y, u.x, 0.0);
-        let (ulo, uhi) = extent(&u);
-        let (vlo, vhi) = extent(&v);
-        let centre = Point3::from(u * (ulo + uhi) / 2.0 + v * (vlo + vhi) / 2.0) + Vector3::z() * z;
-        let touch = width / 2.0 + hx;
-        let side = |arm: Arm| {
-            let out = if arm == Arm::Left { u } else { -u };
-            let palm = -out;
-            let at = |d: f64| pose(centre + out * d, &palm);
-            HandGrasp {
-                arm,
-                grasp_pose: at(touch),
-                approach_pose: at(touch + g.approach_distance_m),
-                retreat_pose: at(touch + g.retreat_distance_m),
-                palm_normal: Unit::new_normalize(palm),
-                touch_distance_m: touch,
-                approach_travel_m: g.approach_distance_m,
+    for approach_m in approach_distances_m(g) {
+        why = GraspRejections::default();
+        let retreat_m = g.retreat_distance_m.min(approach_m);
+        for &(width, _, u) in &candidates {
+            if u.y < g.min_axis_lateral_component {
+                why.not_lateral += 1;
+                continue;
             }
-        };
-        let (left, right) = (side(Arm::Left), side(Arm::Right));
-        let reachable = [&left, &right].iter().all(|h| {
-            let (lo, hi) = match h.arm {
-                Arm::Left => (&g.left_reach_min_m, &g.left_reach_max_m),
-                Arm::Right => (&g.right_reach_min_m, &g.right_reach_max_m),
+            if width > g.max_object_width_m {
+                why.too_wide += 1;
+                continue;
+            }
+            let v = Vector3::new(-u.y, u.x, 0.0);
+            let (ulo, uhi) = extent(&u);
+            let (vlo, vhi) = extent(&v);
+            let centre =
+                Point3::from(u * (ulo + uhi) / 2.0 + v * (vlo + vhi) / 2.0) + Vector3::z() * z;
+            let touch = width / 2.0 + hx;
+            let side = |arm: Arm| {
+                let out = if arm == Arm::Left { u } else { -u };
+                let palm = -out;
+                let at = |d: f64| pose(centre + out * d, &palm);
+                HandGrasp {
+                    arm,
+                    grasp_pose: at(touch),
+                    approach_pose: at(touch + approach_m),
+                    retreat_pose: at(touch + retreat_m),
+                    palm_normal: Unit::new_normalize(palm),
+                    touch_distance_m: touch,
+                    approach_travel_m: approach_m,
+                }
             };
-            [h.grasp_pose, h.approach_pose, h.retreat_pose]
-                .iter()
-                .all(|p| in_box(&p.translation.vector, lo, hi))
-        });
-        if !reachable {
-            why.unreachable += 1;
-            continue;
+            let (left, right) = (side(Arm::Left), side(Arm::Right));
+            let reachable = [&left, &right].iter().all(|h| {
+                let (lo, hi) = match h.arm {
+                    Arm::Left => (&g.left_reach_min_m, &g.left_reach_max_m),
+                    Arm::Right => (&g.right_reach_min_m, &g.right_reach_max_m),
+                };
+                [h.grasp_pose, h.approach_pose, h.retreat_pose]
+                    .iter()
+                    .all(|p| in_box(&p.translation.vector, lo, hi))
+            });
+            if !reachable {
+                why.unreachable += 1;
+                continue;
+            }
+            let collides = [&left, &right].iter().any(|h| {
+                let path = [
+                    Point3::from(h.approach_pose.translation.vector),
+                    Point3::from(h.grasp_pose.translation.vector),
+                    Point3::from(h.retreat_pose.translation.vector),
+                ];
+                hand.first_path_collision(&h.grasp_pose.rotation, &path, regions)
+                    .is_some()
+            });
+            if collides {
+                why.colliding += 1;
+                continue;
+            }
+            return Ok(GraspSynthesis::Feasible(Box::new(BimanualGrasp {
+                centre_m: centre,
+                axis: Unit::new_normalize(u),
+                width_m: width,
+                left,
+                right,
+            })));
         }
-        let collides = [&left, &right].iter().any(|h| {
-            let path = [
-                Point3::from(h.approach_pose.translation.vector),
-                Point3::from(h.grasp_pose.translation.vector),
-                Point3::from(h.retreat_pose.translation.vector),
-            ];
-            hand.first_path_collision(&h.grasp_pose.rotation, &path, regions)
-                .is_some()
-        });
-        if collides {
-            why.colliding += 1;
-            continue;
+        // A shorter approach helps only a hand that collided or left its
+        // reach box.
+        if why.colliding == 0 && why.unreachable == 0 {
+            break;
         }
-        return Ok(GraspSynthesis::Feasible(Box::new(BimanualGrasp {
-            centre_m: centre,
-            axis: Unit::new_normalize(u),
-            width_m: width,
-            left,
-            right,
-        })));
     }
     Ok(GraspSynthesis::Infeasible(why))
 }

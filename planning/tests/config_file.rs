@@ -37,3 +37,21 @@ fn a_missing_file_is_a_read_error() {
     let e = PlanningConfig::from_file(Path::new("/nonexistent/planning.toml")).unwrap_err();
     assert!(matches!(e, PlanningError::ConfigRead { .. }), "{e}");
 }
+
+#[test]
+fn a_shortest_approach_longer_than_the_approach_is_refused() {
+    let mut config = PlanningConfig::default();
+    config.grasp.min_approach_distance_m = config.grasp.approach_distance_m + 0.01;
+    let e = config.validate().unwrap_err();
+    assert!(
+        matches!(
+            e,
+            PlanningError::InvalidConfig {
+                field: "grasp.min_approach_distance_m",
+                range: "(0, grasp.approach_distance_m]",
+                ..
+            }
+        ),
+        "{e}"
+    );
+}

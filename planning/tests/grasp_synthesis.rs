@@ -170,6 +170,43 @@ fn an_axis_whose_approach_hits_a_collision_region_is_skipped() {
 }
 
 #[test]
+fn among_close_neighbours_the_hands_come_in_from_a_shorter_approach() {
+    // A can with neighbours 12 cm from its centre on every side: every
+    // axis's full 10 cm approach starts inside one of them, a 3 cm one
+    // between them and the can.
+    let cloud = cylinder_cloud([0.55, 0.0], 0.035, 0.1);
+    let region = |x: [f64; 2], y: [f64; 2]| CollisionRegion {
+        min_m: Point3::new(x[0], y[0], 0.0),
+        max_m: Point3::new(x[1], y[1], 0.12),
+        object: None,
+    };
+    let neighbours = [
+        region([0.3, 0.8], [0.12, 0.3]),
+        region([0.3, 0.8], [-0.3, -0.12]),
+        region([0.67, 0.8], [-0.3, 0.3]),
+        region([0.3, 0.43], [-0.3, 0.3]),
+    ];
+    let mut full_only = PlanningConfig::default();
+    full_only.grasp.min_approach_distance_m = full_only.grasp.approach_distance_m;
+    match synthesize_bimanual_grasp(&cloud, &neighbours, 0.0, &full_only).unwrap() {
+        GraspSynthesis::Infeasible(why) => assert!(why.colliding > 0, "{why:?}"),
+        GraspSynthesis::Feasible(g) => panic!("the full approach was free: {g:?}"),
+    }
+    let g = feasible(&cloud, &neighbours);
+    assert_opposing(&g);
+    for h in [&g.left, &g.right] {
+        assert!(
+            h.approach_travel_m < full_only.grasp.approach_distance_m
+                && h.approach_travel_m >= 0.03 - 1e-9,
+            "approach {} m",
+            h.approach_travel_m
+        );
+        let retreat = (h.retreat_pose.translation.vector - h.grasp_pose.translation.vector).norm();
+        assert!(retreat <= h.approach_travel_m + 1e-9, "retreat {retreat} m");
+    }
+}
+
+#[test]
 fn an_object_out_of_reach_or_too_wide_is_infeasible_not_an_error() {
     let far = cylinder_cloud([1.5, 0.0], 0.03, 0.1);
     match synthesize_bimanual_grasp(&far, &[], 0.0, &PlanningConfig::default()).unwrap() {
