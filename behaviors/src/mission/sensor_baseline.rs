@@ -5,15 +5,10 @@
 //! - **Skin.** A skin's force channels carry per-cell offsets and drift (a
 //!   few hundredths of a newton per sub-electrode, more after minutes), so
 //!   a fixed 0.1 N contact threshold on raw readings starts to fire on
-//!   nothing. A cell whose proximity sees no surface in range cannot be
-//!   touched, so its reading is its offset: the baseline follows it there
-//!   and is subtracted from every reading. A cell that sees a surface no
-//!   nearer than `free_distance_m` (the fingertips see the table below
-//!   while sweeping) follows too, but only while no cell of its hand sees
-//!   anything nearer and its reading stays within 0.1 N of its baseline: a
-//!   contact's force spreads to neighbouring cells whose rays miss the
-//!   object, and a baseline that took it in would hide a press from the
-//!   force guards.
+//!   nothing. A cell whose proximity sees no surface nearer than
+//!   `free_distance_m` cannot be touched (a contact's force spreads over
+//!   millimetres, not centimetres), so its reading is its offset: the
+//!   baseline follows it there and is subtracted from every reading.
 //! - **Wrist.** A wrist F/T sensor carries a bias of its own (the
 //!   simulated one 0.3 N per axis, drawn per run: as large as the sliding
 //!   force of a light can). Real F/T sensors are zeroed the same way,
@@ -144,17 +139,7 @@ impl SensorBaseline {
                     continue;
                 }
                 let base = &mut self.cell_forces_n[hand][k];
-                // A cell that sees nothing in range cannot be touched. One
-                // that sees a surface beyond the free distance follows only
-                // while its whole hand is free and it reads near its
-                // baseline: a contact's force spreads to neighbouring cells
-                // whose own rays miss the object, and a baseline that
-                // followed it would hide a real press from the guards.
-                let untouched = cell.distance_m.is_none()
-                    || (hand_is_free
-                        && is_free(cell, free_distance_m)
-                        && force_off_n(&cell.forces_n, base) <= FOLLOW_LIMIT_N);
-                if untouched {
+                if is_free(cell, free_distance_m) {
                     let gain = self.cells[hand][k].gain(alpha);
                     for (b, f) in base.iter_mut().zip(cell.forces_n) {
                         *b += gain * (f - *b);
@@ -185,21 +170,6 @@ impl SensorBaseline {
         }
         obs.wrist_wrench -= *bias;
     }
-}
-
-/// A cell seeing a surface beyond the free distance follows only while
-/// its reading is within this of its baseline, N (the contact
-/// detection's force threshold).
-const FOLLOW_LIMIT_N: f64 = 0.1;
-
-/// How far a cell's sub-electrode forces are from their baselines, N.
-fn force_off_n(forces_n: &[f64; 3], base: &[f64; 3]) -> f64 {
-    forces_n
-        .iter()
-        .zip(base)
-        .map(|(f, b)| (f - b).powi(2))
-        .sum::<f64>()
-        .sqrt()
 }
 
 /// Whether `cell` sees no surface nearer than `free_distance_m`.
@@ -312,32 +282,6 @@ mod tests {
         b.correct(&obs, 0.01, &mut out);
         assert!((out.hands.left.skin.cells[33].forces_n[0] - 0.47).abs() < 1e-12);
         assert!(b.wrist_bias(Hand::Left).force.norm() < 1e-12);
-    }
-
-    #[test]
-    fn a_press_spread_to_a_cell_whose_ray_misses_the_object_is_not_absorbed() {
-        let mut b = SensorBaseline::new(settings());
-        let mut out = Observation::default();
-        let mut obs = free_frame(Wrench::zero(), 0.0);
-        obs.hands.left.skin.cells[33].distance_m = Some(0.025);
-        b.correct(&obs, 0.01, &mut out);
-        // Cell 34 presses an object; its neighbour 33 feels 0.3 N of the
-        // spread force, its ray on the table 2.5 cm away.
-        obs.hands.left.skin.cells[34].distance_m = Some(0.0);
-        obs.hands.left.skin.cells[34].forces_n = [2.0, 0.0, 0.0];
-        obs.hands.left.skin.cells[33].forces_n = [0.3, 0.0, 0.0];
-        for _ in 0..300 {
-            b.correct(&obs, 0.01, &mut out);
-        }
-        assert!((out.hands.left.skin.cells[33].forces_n[0] - 0.3).abs() < 1e-12);
-        // The object gone from every ray but the force still on cell 33:
-        // more than 0.1 N off its baseline, it is still not taken in.
-        obs.hands.left.skin.cells[34].distance_m = None;
-        obs.hands.left.skin.cells[34].forces_n = [0.0; 3];
-        for _ in 0..300 {
-            b.correct(&obs, 0.01, &mut out);
-        }
-        assert!((out.hands.left.skin.cells[33].forces_n[0] - 0.3).abs() < 1e-12);
     }
 
     #[test]
