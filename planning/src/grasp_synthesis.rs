@@ -166,75 +166,28 @@ pub fn synthesize_bimanual_grasp(
             (lo.min(p.z), hi.max(p.z))
         });
     let z = ((z_lo + z_hi) / 2.0).max(table_z_m + hand.half_extents_m.z + g.table_clearance_m);
-    // The full approach first; shorter ones only when no axis is feasible
-    // there. The rejections reported are the last (shortest) pass's.
-    let mut why = GraspRejections::default();
-    for approach_m in approach_distances_m(g) {
-        why = GraspRejections::default();
-        let retreat_m = g.retreat_distance_m.min(approach_m);
-        for &(width, _, u) in &candidates {
-            if u.y < g.min_axis_lateral_component {
-                why.not_lateral += 1;
-                continue;
-            }
-            if width > g.max_object_width_m {
-                why.too_wide += 1;
-                continue;
-            }
+    // Each axis's geometry once: its width, direction and object centre.
+    let axes: Vec<(f64, Vector3<f64>, Point3<f64>)> = candidates
+        .iter()
+        .map(|&(width, _, u)| {
             let v = Vector3::new(-u.y, u.x, 0.0);
             let (ulo, uhi) = extent(&u);
             let (vlo, vhi) = extent(&v);
             let centre =
                 Point3::from(u * (ulo + uhi) / 2.0 + v * (vlo + vhi) / 2.0) + Vector3::z() * z;
-            let touch = width / 2.0 + hx;
-            let side = |arm: Arm| {
-                let out = if arm == Arm::Left { u } else { -u };
-                let palm = -out;
-                let at = |d: f64| pose(centre + out * d, &palm);
-                HandGrasp {
-                    arm,
-                    grasp_pose: at(touch),
-                    approach_pose: at(touch + approach_m),
-                    retreat_pose: at(touch + retreat_m),
-                    palm_normal: Unit::new_normalize(palm),
-                    touch_distance_m: touch,
-                    approach_travel_m: approach_m,
-                }
-            };
-            let (left, right) = (side(Arm::Left), side(Arm::Right));
-            let reachable = [&left, &right].iter().all(|h| {
-                let (lo, hi) = match h.arm {
-                    Arm::Left => (&g.left_reach_min_m, &g.left_reach_max_m),
-                    Arm::Right => (&g.right_reach_min_m, &g.right_reach_max_m),
-                };
-                [h.grasp_pose, h.approach_pose, h.retreat_pose]
-                    .iter()
-                    .all(|p| in_box(&p.translation.vector, lo, hi))
-            });
-            if !reachable {
-                why.unreachable += 1;
-                continue;
+            (width, u, centre)
+        })
+        .collect();
+    // The full approach first; shorter ones only when no axis is feasible
+    // there. The rejections reported are the last (shortest) pass's.
+    let mut why = GraspRejections::default();
+    for approach_m in approach_distances_m(g) {
+        why = GraspRejections::default();
+        for &(width, u, centre) in &axes {
+            match axis_grasp(width, u, centre, approach_m, hx, &hand, regions, g) {
+                Ok(grasp) => return Ok(GraspSynthesis::Feasible(Box::new(grasp))),
+                Err(reject) => why.count(reject),
             }
-            let collides = [&left, &right].iter().any(|h| {
-                let path = [
-                    Point3::from(h.approach_pose.translation.vector),
-                    Point3::from(h.grasp_pose.translation.vector),
-                    Point3::from(h.retreat_pose.translation.vector),
-                ];
-                hand.first_path_collision(&h.grasp_pose.rotation, &path, regions)
-                    .is_some()
-            });
-            if collides {
-                why.colliding += 1;
-                continue;
-            }
-            return Ok(GraspSynthesis::Feasible(Box::new(BimanualGrasp {
-                centre_m: centre,
-                axis: Unit::new_normalize(u),
-                width_m: width,
-                left,
-                right,
-            })));
         }
         // A shorter approach helps only a hand that collided or left its
         // reach box.
@@ -243,4 +196,93 @@ pub fn synthesize_bimanual_grasp(
         }
     }
     Ok(GraspSynthesis::Infeasible(why))
+}
+
+/// Why one candidate was turned down.
+enum Rejection {
+    NotLateral,
+    TooWide,
+    Unreachable,
+    Colliding,
+}
+
+impl GraspRejections {
+    fn count(&mut self, why: Rejection) {
+        match why {
+            Rejection::NotLateral => self.not_lateral += 1,
+            Rejection::TooWide => self.too_wide += 1,
+            Rejection::Unreachable => self.unreachable += 1,
+            Rejection::Colliding => self.colliding += 1,
+        }
+    }
+}
+
+/// The grasp along axis `u` (unit, table plane) of an object `width_m` wide
+/// centred at `centre`, with hands starting `approach_m` out, or why it is
+/// rejected.
+#[allow(clippy::too_many_arguments)]
+fn axis_grasp(
+    width_m: f64,
+    u: Vector3<f64>,
+    centre: Point3<f64>,
+    approach_m: f64,
+    hx: f64,
+    hand: &HandShape,
+    regions: &[CollisionRegion],
+    g: &GraspConfig,
+) -> Result<BimanualGrasp, Rejection> {
+    if u.y < g.min_axis_lateral_component {
+        return Err(Rejection::NotLateral);
+    }
+    if width_m > g.max_object_width_m {
+        return Err(Rejection::TooWide);
+    }
+    let touch = width_m / 2.0 + hx;
+    let retreat_m = g.retreat_distance_m.min(approach_m);
+    let side = |arm: Arm| {
+        let out = if arm == Arm::Left { u } else { -u };
+        let palm = -out;
+        let at = |d: f64| pose(centre + out * d, &palm);
+        HandGrasp {
+            arm,
+            grasp_pose: at(touch),
+            approach_pose: at(touch + approach_m),
+            retreat_pose: at(touch + retreat_m),
+            palm_normal: Unit::new_normalize(palm),
+            touch_distance_m: touch,
+            approach_travel_m: approach_m,
+        }
+    };
+    let (left, right) = (side(Arm::Left), side(Arm::Right));
+    let reachable = [&left, &right].iter().all(|h| {
+        let (lo, hi) = match h.arm {
+            Arm::Left => (&g.left_reach_min_m, &g.left_reach_max_m),
+            Arm::Right => (&g.right_reach_min_m, &g.right_reach_max_m),
+        };
+        [h.grasp_pose, h.approach_pose, h.retreat_pose]
+            .iter()
+            .all(|p| in_box(&p.translation.vector, lo, hi))
+    });
+    if !reachable {
+        return Err(Rejection::Unreachable);
+    }
+    let collides = [&left, &right].iter().any(|h| {
+        let path = [
+            Point3::from(h.approach_pose.translation.vector),
+            Point3::from(h.grasp_pose.translation.vector),
+            Point3::from(h.retreat_pose.translation.vector),
+        ];
+        hand.first_path_collision(&h.grasp_pose.rotation, &path, regions)
+            .is_some()
+    });
+    if collides {
+        return Err(Rejection::Colliding);
+    }
+    Ok(BimanualGrasp {
+        centre_m: centre,
+        axis: Unit::new_normalize(u),
+        width_m,
+        left,
+        right,
+    })
 }

@@ -347,10 +347,9 @@ pub fn run_episode(
     let mut d = Driver {
         raw: Observation::new(0.0, PerHand::default()),
         obs: Observation::new(0.0, PerHand::default()),
-        baseline: SensorBaseline::new(BaselineSettings {
-            tau_s: configs.dataset.skin_baseline_tau_s,
-            ..BaselineSettings::from_runtime(&RuntimeConfig::default())
-        }),
+        baseline: SensorBaseline::new(BaselineSettings::defaults_with_tau(
+            configs.dataset.skin_baseline_tau_s,
+        )),
         skills: RuntimeConfig::default().skills,
         robot,
         writer,

@@ -482,10 +482,7 @@ fn the_rerun_applies_the_skin_baseline_the_mission_classified_with() {
     let mut classifier = saved_model(&model, &frames[20..170], &config);
     let name = format!("learned:{}", model.display());
     let baseline = |tau_s: f64| {
-        let mut filter = SensorBaseline::new(BaselineSettings {
-            tau_s,
-            ..BaselineSettings::from_runtime(&RuntimeConfig::default())
-        });
+        let mut filter = SensorBaseline::new(BaselineSettings::defaults_with_tau(tau_s));
         move |obs: Observation| {
             let mut out = Observation::default();
             filter.correct(&obs, 0.01, &mut out);

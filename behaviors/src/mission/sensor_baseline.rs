@@ -55,6 +55,14 @@ pub struct BaselineSettings {
 }
 
 impl BaselineSettings {
+    /// The mission runtime's default settings with time constant `tau_s`.
+    pub fn defaults_with_tau(tau_s: f64) -> Self {
+        Self {
+            tau_s,
+            ..Self::from_runtime(&RuntimeConfig::default())
+        }
+    }
+
     /// The settings the mission runtime `runtime` uses.
     pub fn from_runtime(runtime: &RuntimeConfig) -> Self {
         Self {
