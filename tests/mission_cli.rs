@@ -174,7 +174,13 @@ fn a_small_campaign_and_its_merged_shards_agree() {
             .all(|l| l.contains(" s simulated") || l.contains("error")),
         "{log}"
     );
-    run(&["--shard", "1/2", "--out", a.to_str().unwrap()]);
+    run(&[
+        "--shard",
+        "1/2",
+        "--out",
+        a.to_str().unwrap(),
+        "--summaries",
+    ]);
     run(&["--shard", "2/2", "--out", b.to_str().unwrap()]);
     let out = handsight(&[
         "campaign",
@@ -193,6 +199,19 @@ fn a_small_campaign_and_its_merged_shards_agree() {
     let read = |d: &std::path::Path| -> serde_json::Value {
         serde_json::from_str(&std::fs::read_to_string(d.join("campaign.json")).unwrap()).unwrap()
     };
+    // --summaries: each mission of the shard (0 and 2) has its report and
+    // map figure, the report the one in campaign.json.
+    let shard = read(&a);
+    for (k, index) in [(0, "000"), (1, "002")] {
+        let dir = a.join("missions").join(index);
+        assert!(dir.join("summary.svg").is_file(), "{}", dir.display());
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap())
+                .unwrap();
+        assert_eq!(report, shard["missions"][k]["report"], "mission {index}");
+    }
+    assert!(!a.join("missions").join("001").exists());
+    assert!(!b.join("missions").exists());
     let (w, m) = (read(&whole), read(&merged));
     assert_eq!(w["missions"].as_array().unwrap().len(), 4);
     assert_eq!(w["summary"]["errors"], 0, "{}", w["missions"]);

@@ -2,7 +2,7 @@
 //! merge shards.
 
 use std::io::IsTerminal;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -17,7 +17,7 @@ use super::{
     MissionPlan, Shard, JOURNAL_FILE,
 };
 use crate::mission_file::{random_scene, LoadedMission, TargetPresence};
-use crate::run_command::{run_sim, RunHooks};
+use crate::run_command::{run_sim, write_outputs, RunHooks};
 
 /// Arguments of `handsight campaign`.
 #[derive(Args)]
@@ -72,6 +72,10 @@ struct RunCampaignArgs {
     /// `missions.jsonl` in the output directory) and run only the rest.
     #[arg(long)]
     resume: bool,
+    /// Also write each mission's `report.json` and `summary.svg` (its map)
+    /// into `OUT/missions/NNN/`, NNN the mission index, to look into one.
+    #[arg(long)]
+    summaries: bool,
 }
 
 fn policy_name(p: FusionRule) -> &'static str {
@@ -128,8 +132,13 @@ fn merge_command(args: &MergeArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Runs one planned mission; an error becomes the run's `error`.
-pub fn run_planned(loaded: &LoadedMission, plan: MissionPlan) -> CampaignRun {
+/// Runs one planned mission; an error becomes the run's `error`. With
+/// `summaries`, its report and map figure go into `summaries/NNN/`.
+pub fn run_planned(
+    loaded: &LoadedMission,
+    plan: MissionPlan,
+    summaries: Option<&Path>,
+) -> CampaignRun {
     let attempt = || -> anyhow::Result<_> {
         let mut mission = loaded.clone();
         mission.spec.seed = plan.seed;
@@ -142,7 +151,13 @@ pub fn run_planned(loaded: &LoadedMission, plan: MissionPlan) -> CampaignRun {
             plan.presence,
             plan.seed,
         )?;
-        Ok(run_sim(&mission, &scene, RunHooks::default())?.report)
+        let run = run_sim(&mission, &scene, RunHooks::default())?;
+        if let Some(dir) = summaries {
+            let dir = dir.join(format!("{:03}", plan.index));
+            std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+            write_outputs(&dir, &run)?;
+        }
+        Ok(run.report)
     };
     let (report, error) = match attempt() {
         Ok(r) => (Some(r), None),
@@ -207,6 +222,7 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
         .filter(|p| !done.contains_key(&p.index))
         .copied()
         .collect();
+    let summaries = args.summaries.then(|| out.join("missions"));
     let bar = ProgressBar::new(todo.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -226,7 +242,7 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
     let ran: Vec<anyhow::Result<CampaignRun>> = pool.install(|| {
         todo.par_iter()
             .map(|plan| {
-                let run = run_planned(&loaded, *plan);
+                let run = run_planned(&loaded, *plan, summaries.as_deref());
                 journal.append(&run)?;
                 bar.inc(1);
                 if log_each {
