@@ -33,6 +33,8 @@ pub struct IntegrationStats {
     pub newly_free: usize,
     /// Voxels that became contact.
     pub newly_contact: usize,
+    /// Contact voxels the hand's body passed wholly through, now free.
+    pub cleared_contact: usize,
     /// Contact points that fell outside the map (ignored); those above its
     /// ceiling but over it are marked in the column's top voxel instead.
     pub contacts_outside: usize,
@@ -133,8 +135,9 @@ impl VoxelMap {
     /// hand). Contact points mark contact; rays free the voxels they cross
     /// up to the detection (not the voxel holding the hit) or up to the
     /// proximity range; each hand's sweep frees the voxels it passed
-    /// through. Contact beats free: a contact voxel is only cleared by
-    /// [`VoxelMap::clear_region`]. Every input is checked before the map
+    /// through. Contact beats free, except where the hand's body passed
+    /// wholly through a contact voxel (a pushed object's trail: it is free
+    /// then), and [`VoxelMap::clear_region`] clears any. Every input is checked before the map
     /// changes, so an error leaves the map as it was.
     pub fn integrate(
         &mut self,
@@ -198,7 +201,58 @@ impl VoxelMap {
                     free(states, grid.flat(v), stats);
                 },
             );
+            self.clear_swept_contacts(s, stats);
         }
+    }
+
+    /// A contact voxel the hand's body passed wholly through is free: a
+    /// rigid hand cannot pass through an object, so whatever was felt
+    /// there has been pushed away (the trail a pushed object leaves). The
+    /// box is shrunk by a voxel's half diagonal, so that only voxels lying
+    /// entirely inside the swept volume are cleared, never one holding a
+    /// contact on the skin's surface.
+    fn clear_swept_contacts(&mut self, s: &crate::HandSweep, stats: &mut IntegrationStats) {
+        let inset = self.grid.voxel_size_m() * 3f64.sqrt() / 2.0;
+        let inner = self.hand_half_extents_m.map(|x| x - inset);
+        if inner.iter().any(|&x| x <= 0.0) {
+            return;
+        }
+        let mut cleared = Vec::new();
+        let grid = &self.grid;
+        let states = &self.states;
+        sweep_box(
+            grid,
+            &inner,
+            &s.from,
+            &s.to,
+            self.sweep_rotation_step_m,
+            |v| {
+                if states[grid.flat(v)] == VoxelState::Contact {
+                    cleared.push(v);
+                }
+            },
+        );
+        if cleared.is_empty() {
+            return;
+        }
+        let ny = self.grid.dims()[1];
+        let nz = self.grid.dims()[2];
+        for v in &cleared {
+            let i = self.grid.flat(*v);
+            self.states[i] = VoxelState::Free;
+            self.contact_z[i] = f64::NEG_INFINITY;
+            stats.cleared_contact += 1;
+        }
+        for v in &cleared {
+            let start = self.grid.column_start(v[0], v[1]);
+            let col = &self.contact_z[start..start + nz];
+            self.column_z[v[0] * ny + v[1]] = col.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        }
+        let states = &self.states;
+        for o in &mut self.objects {
+            o.voxels.retain(|&i| states[i] == VoxelState::Contact);
+        }
+        self.objects.retain(|o| !o.voxels.is_empty());
     }
 
     /// Marks the voxel holding contact `c`. A contact above the map's

@@ -80,6 +80,29 @@ fn op() -> impl Strategy<Value = Op> {
     ]
 }
 
+/// Whether the cube of side `size_m` about `centre` lies inside the volume
+/// the hand box swept (pure translation, as [`frame`] makes them): each
+/// corner inside the box at some point of the motion (the swept volume of
+/// a translated box is convex).
+fn cube_inside_sweep(centre: &Point3<f64>, size_m: f64, s: &HandSweep, h: &Vector3<f64>) -> bool {
+    let poses: Vec<_> = (0..=200)
+        .map(|k| s.from.lerp_slerp(&s.to, k as f64 / 200.0))
+        .collect();
+    let half = size_m / 2.0;
+    (0..8).all(|k| {
+        let corner = centre
+            + Vector3::new(
+                if k & 1 == 0 { -half } else { half },
+                if k & 2 == 0 { -half } else { half },
+                if k & 4 == 0 { -half } else { half },
+            );
+        poses.iter().any(|p| {
+            let q = p.inverse_transform_point(&corner);
+            q.x.abs() <= h.x + 1e-3 && q.y.abs() <= h.y + 1e-3 && q.z.abs() <= h.z + 1e-3
+        })
+    })
+}
+
 /// What the map must hold: each contacted voxel's highest contact z.
 type Shadow = HashMap<usize, f64>;
 
@@ -121,7 +144,8 @@ proptest! {
         ..ProptestConfig::default()
     })]
 
-    /// Random frame sequences never turn a contact voxel free, never make a
+    /// Random frame sequences turn a contact voxel free only where a hand's
+    /// body passed wholly through it, never make a
     /// voxel contact without a contact point, keep column heights exact, and
     /// never lower coverage except after an explicit clear.
     #[test]
@@ -133,6 +157,25 @@ proptest! {
             match op {
                 Op::Integrate(frames) => {
                     m.integrate(&frames).unwrap();
+                    // A contact voxel may turn free only where a hand's
+                    // body passed wholly through it (a pushed object's
+                    // trail): all eight corners inside the swept box.
+                    let g = m.grid().clone();
+                    let h = m.hand_half_extents_m();
+                    let mut lost = Vec::new();
+                    for &i in shadow.keys() {
+                        if m.states()[i] == VoxelState::Contact {
+                            continue;
+                        }
+                        let swept = frames.iter().filter_map(|f| f.sweep.as_ref()).any(|s| {
+                            cube_inside_sweep(&g.centre_m(g.unflat(i)), g.voxel_size_m(), s, &h)
+                        });
+                        prop_assert!(swept, "voxel {} lost its contact outside any hand sweep", i);
+                        lost.push(i);
+                    }
+                    for i in lost {
+                        shadow.remove(&i);
+                    }
                     for f in &frames {
                         for c in &f.contacts {
                             // Above the ceiling, over the map: the column's top voxel.

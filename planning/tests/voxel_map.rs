@@ -97,27 +97,43 @@ fn a_ray_with_a_detection_frees_up_to_but_not_the_hit_voxel() {
 }
 
 #[test]
-fn contact_overrides_free_and_only_clear_region_undoes_it() {
+fn contact_overrides_free_until_the_hands_body_passes_through_it() {
     let mut m = map();
     let q = UnitQuaternion::identity();
     let p = Point3::new(0.5, 0.0, 0.09);
     let c = Point3::new(0.505, 0.005, 0.045);
     m.integrate(&[sweep_frame(&p, &p, &q)]).unwrap();
     assert_eq!(m.state_at(&c), Some(VoxelState::Free));
-    m.integrate(&[TactileFrame {
-        contacts: vec![c],
-        ..Default::default()
-    }])
-    .unwrap();
+    let contact = |m: &mut handsight_planning::VoxelMap, c: Point3<f64>| {
+        m.integrate(&[TactileFrame {
+            contacts: vec![c],
+            ..Default::default()
+        }])
+        .unwrap()
+    };
+    contact(&mut m, c);
     assert_eq!(m.state_at(&c), Some(VoxelState::Contact));
-    // Sweeping through it again and a ray through it leave it contact.
+    // A ray through it, and a hand whose palm (x +-2 cm about its centre)
+    // comes up to the voxel [0.50, 0.52] but not wholly over it, leave it
+    // contact.
+    let short = Point3::new(0.47, 0.0, 0.09);
     m.integrate(&[TactileFrame {
         rays: vec![ray([0.495, 0.005, 0.045], [1.0, 0.0, 0.0], None)],
-        sweep: sweep_frame(&p, &Point3::new(0.52, 0.0, 0.09), &q).sweep,
+        sweep: sweep_frame(&Point3::new(0.45, 0.0, 0.09), &short, &q).sweep,
         ..Default::default()
     }])
     .unwrap();
     assert_eq!(m.state_at(&c), Some(VoxelState::Contact));
+    // The hand's body passing wholly through it (what a pushed object's
+    // trail is) frees it and its column height.
+    let stats = m
+        .integrate(&[sweep_frame(&short, &Point3::new(0.54, 0.0, 0.09), &q)])
+        .unwrap();
+    assert_eq!(stats.cleared_contact, 1);
+    assert_eq!(m.state_at(&c), Some(VoxelState::Free));
+    assert_eq!(m.max_contact_z_at_m(c.x, c.y), None);
+    // clear_region sets any voxel back to unknown.
+    contact(&mut m, c);
     let cleared = m
         .clear_region(
             &Point3::new(0.49, -0.01, 0.0),
