@@ -46,7 +46,9 @@ pub use push::{
     contact_normal, estimate_object_centre, plan_push, push_normal, NormalSource, PushPlan,
 };
 pub use ray_traversal::traverse_segment;
-pub use repush::{RepushOutcome, RepushPlan, RepushPlanner};
+pub use repush::{
+    distance_outside_xy_m, pushes_further_out, RepushOutcome, RepushPlan, RepushPlanner,
+};
 pub use search::{ArmSearch, BimanualSearch, BimanualStatus, SearchStatus};
 pub use tactile_frame::{HandSweep, ProximityRay, TactileFrame};
 pub use voxel_map::{IntegrationStats, VoxelMap, VoxelState};

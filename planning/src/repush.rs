@@ -10,7 +10,13 @@
 //! round unless only the longer one is clear), then pushes in
 //! over the standoff plus `push_distance_m`. A side whose back-off, arc or
 //! push would touch a known collision region (checked with parry) or leave
-//! the allowed area is skipped.
+//! the allowed area is skipped, and so is one that would push the object's
+//! centre out of its area ([`RepushPlanner::with_object_area`], e.g. the
+//! map: an object pushed off the searched table cannot be grasped).
+//!
+//! The same search serves a first push that would push the object out:
+//! [`RepushPlanner::first_from_another_side`] goes round to a side that
+//! keeps it in, and that push counts as the first, not as a re-push.
 
 use std::f64::consts::PI;
 
@@ -50,6 +56,30 @@ pub struct RepushPlanner {
     first_side_rad: f64,
     sides_used_rad: Vec<f64>,
     repushes: u32,
+    object_area_xy_m: Option<[[f64; 2]; 2]>,
+}
+
+/// How far `p` lies outside the table-plane box `[lo, hi]`, m (0 inside).
+pub fn distance_outside_xy_m(p: &Point3<f64>, [lo, hi]: [[f64; 2]; 2]) -> f64 {
+    let dx = (lo[0] - p.x).max(p.x - hi[0]).max(0.0);
+    let dy = (lo[1] - p.y).max(p.y - hi[1]).max(0.0);
+    dx.hypot(dy)
+}
+
+/// Whether moving an object's centre from `before` to `after` takes it out
+/// of `area`, or further out than it already was (a push may bring an
+/// object standing past the edge back in, or move it along the edge).
+pub fn pushes_further_out(before: &Point3<f64>, after: &Point3<f64>, area: [[f64; 2]; 2]) -> bool {
+    distance_outside_xy_m(after, area) > distance_outside_xy_m(before, area) + 1e-9
+}
+
+/// One side found clear: its angle, the reposition path, the push's start
+/// and end.
+struct Side {
+    side_rad: f64,
+    path: Vec<Point3<f64>>,
+    start: Point3<f64>,
+    end: Point3<f64>,
 }
 
 fn angle_between(a: f64, b: f64) -> f64 {
@@ -88,7 +118,17 @@ impl RepushPlanner {
             first_side_rad: side,
             sides_used_rad: vec![side],
             repushes: 0,
+            object_area_xy_m: None,
         })
+    }
+
+    /// Skip sides whose push would move the object's centre (taken to
+    /// travel `push_distance_m` with the hand) out of the table-plane box
+    /// `area_xy_m` (`[min, max]`), or further out if it already stands
+    /// past its edge.
+    pub fn with_object_area(mut self, area_xy_m: [[f64; 2]; 2]) -> Self {
+        self.object_area_xy_m = Some(area_xy_m);
+        self
     }
 
     /// Sides used so far (the first push's and each re-push's), radians.
@@ -107,20 +147,54 @@ impl RepushPlanner {
         regions: &[CollisionRegion],
         allowed_xy_m: Option<[[f64; 2]; 2]>,
     ) -> Result<RepushOutcome, PlanningError> {
-        for (what, p) in [
-            ("re-push hand position", hand_m),
-            ("re-push object centre", centre_m),
-        ] {
-            if !p.iter().all(|x| x.is_finite()) {
-                return Err(PlanningError::NonFinite { what: what.into() });
-            }
-        }
-        CollisionRegion::validate_all(regions)?;
+        let r_now = self.hand_radius_m(hand_m, centre_m, regions, "re-push")?;
         if self.repushes >= self.cfg.max_repushes {
             return Ok(RepushOutcome::LimitReached);
         }
-        let offset = Vector3::new(hand_m.x - centre_m.x, hand_m.y - centre_m.y, 0.0);
-        let r_now = offset.norm();
+        let Some(found) = self.clear_side(hand_m, centre_m, regions, allowed_xy_m, r_now) else {
+            return Ok(RepushOutcome::NoFreeSide);
+        };
+        self.repushes += 1;
+        Ok(RepushOutcome::Planned(self.take(found)))
+    }
+
+    /// For a first push that must not be made where the hand is (it would
+    /// push the object out of its area): the nearest clear side round the
+    /// object, as [`RepushPlanner::next`] picks them, made the first
+    /// push's side. It does not count as a re-push.
+    pub fn first_from_another_side(
+        &mut self,
+        hand_m: &Point3<f64>,
+        centre_m: &Point3<f64>,
+        regions: &[CollisionRegion],
+        allowed_xy_m: Option<[[f64; 2]; 2]>,
+    ) -> Result<RepushOutcome, PlanningError> {
+        let r_now = self.hand_radius_m(hand_m, centre_m, regions, "first push")?;
+        let Some(found) = self.clear_side(hand_m, centre_m, regions, allowed_xy_m, r_now) else {
+            return Ok(RepushOutcome::NoFreeSide);
+        };
+        self.first_side_rad = found.side_rad;
+        Ok(RepushOutcome::Planned(self.take(found)))
+    }
+
+    /// Checks the inputs; the hand's distance from the centre in the table
+    /// plane, m.
+    fn hand_radius_m(
+        &self,
+        hand_m: &Point3<f64>,
+        centre_m: &Point3<f64>,
+        regions: &[CollisionRegion],
+        what: &str,
+    ) -> Result<f64, PlanningError> {
+        for (name, p) in [("hand position", hand_m), ("object centre", centre_m)] {
+            if !p.iter().all(|x| x.is_finite()) {
+                return Err(PlanningError::NonFinite {
+                    what: format!("{what} {name}"),
+                });
+            }
+        }
+        CollisionRegion::validate_all(regions)?;
+        let r_now = Vector3::new(hand_m.x - centre_m.x, hand_m.y - centre_m.y, 0.0).norm();
         if r_now < self.cfg.min_normal_length_m {
             return Err(PlanningError::DegenerateNormal {
                 length_m: r_now,
@@ -129,11 +203,53 @@ impl RepushPlanner {
                 min_horizontal_fraction: self.cfg.min_horizontal_fraction,
             });
         }
+        Ok(r_now)
+    }
+
+    /// Records `found` as used and makes its plan.
+    fn take(&mut self, found: Side) -> RepushPlan {
+        let Side {
+            side_rad,
+            path,
+            start,
+            end,
+        } = found;
+        self.sides_used_rad.push(side_rad);
+        RepushPlan {
+            reposition_m: path,
+            push: PushPlan {
+                start_m: start,
+                end_m: end,
+                normal: Unit::new_normalize(Vector3::new(side_rad.cos(), side_rad.sin(), 0.0)),
+                normal_source: NormalSource::Contacts,
+                max_speed_m_per_s: self.cfg.max_speed_m_per_s,
+                max_force_n: self.cfg.max_force_n,
+            },
+            side_rad,
+        }
+    }
+
+    /// The first side, in the order `+a, -a, +2a, ...` from the first
+    /// push's, not within `a / 2` of a used one, whose back-off, arc and
+    /// push are clear and inside `allowed_xy_m`, and whose push keeps the
+    /// object's centre in its area.
+    fn clear_side(
+        &self,
+        hand_m: &Point3<f64>,
+        centre_m: &Point3<f64>,
+        regions: &[CollisionRegion],
+        allowed_xy_m: Option<[[f64; 2]; 2]>,
+        r_now: f64,
+    ) -> Option<Side> {
+        let offset = Vector3::new(hand_m.x - centre_m.x, hand_m.y - centre_m.y, 0.0);
         let a = self.cfg.repush_angle_rad;
         let here = offset.y.atan2(offset.x);
         let radius = r_now + self.cfg.repush_standoff_m;
         let max_k = (PI / a + 1e-9).floor() as i64;
         let candidates = (1..=max_k).flat_map(|k| [k as f64 * a, -(k as f64) * a]);
+        let in_box = |area: Option<[[f64; 2]; 2]>, p: &Point3<f64>| {
+            area.is_none_or(|[lo, hi]| p.x >= lo[0] && p.x <= hi[0] && p.y >= lo[1] && p.y <= hi[1])
+        };
         for turn in candidates {
             let side = self.first_side_rad + turn;
             if self
@@ -143,46 +259,38 @@ impl RepushPlanner {
             {
                 continue;
             }
-            let normal = Unit::new_normalize(Vector3::new(side.cos(), side.sin(), 0.0));
-            let inside = |p: &Point3<f64>| {
-                allowed_xy_m.is_none_or(|[lo, hi]| {
-                    p.x >= lo[0] && p.x <= hi[0] && p.y >= lo[1] && p.y <= hi[1]
-                })
-            };
+            let normal = Vector3::new(side.cos(), side.sin(), 0.0);
+            let object_after = centre_m - normal * self.cfg.push_distance_m;
+            if self
+                .object_area_xy_m
+                .is_some_and(|area| pushes_further_out(centre_m, &object_after, area))
+            {
+                continue;
+            }
             // The shorter way round first, then the longer.
             let clear = [false, true].into_iter().find_map(|longer| {
                 let path = self.reposition(hand_m, centre_m, here, side, radius, longer);
                 let start = *path.last().unwrap_or(hand_m);
-                let end = start
-                    - normal.into_inner() * (self.cfg.repush_standoff_m + self.cfg.push_distance_m);
+                let end = start - normal * (self.cfg.repush_standoff_m + self.cfg.push_distance_m);
                 let mut all = path.clone();
                 all.push(end);
-                let ok = all.iter().all(inside)
+                let ok = all.iter().all(|p| in_box(allowed_xy_m, p))
                     && self
                         .hand
                         .first_path_collision(&self.rotation, &all, regions)
                         .is_none();
-                ok.then_some((path, start, end))
+                ok.then_some(Side {
+                    side_rad: side,
+                    path,
+                    start,
+                    end,
+                })
             });
-            let Some((path, start, end)) = clear else {
-                continue;
-            };
-            self.sides_used_rad.push(side);
-            self.repushes += 1;
-            return Ok(RepushOutcome::Planned(RepushPlan {
-                reposition_m: path,
-                push: PushPlan {
-                    start_m: start,
-                    end_m: end,
-                    normal,
-                    normal_source: NormalSource::Contacts,
-                    max_speed_m_per_s: self.cfg.max_speed_m_per_s,
-                    max_force_n: self.cfg.max_force_n,
-                },
-                side_rad: side,
-            }));
+            if clear.is_some() {
+                return clear;
+            }
         }
-        Ok(RepushOutcome::NoFreeSide)
+        None
     }
 
     /// Back off radially to `radius`, then round the circle from `here` to

@@ -206,3 +206,75 @@ fn the_degenerate_normal_falls_back_to_the_approach_direction() {
     assert_eq!(p.normal_source, NormalSource::ApproachDirection);
     assert!(p.direction().dot(&Vector3::x()) > 0.99);
 }
+
+#[test]
+fn a_first_push_off_the_object_area_goes_round_to_a_side_that_keeps_it_in() {
+    let cfg = PushConfig::default();
+    // The hand meets the box on its +x side, moving in -x: pushing from
+    // there would move the box's centre from x = 0.6 to 0.55, past the
+    // object area's edge at x = 0.58.
+    let (hand, contacts) = box_side([1.0, 0.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    assert!(first.direction().dot(&Vector3::x()) < -0.99);
+    let shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    let area = [[0.58, -0.3], [0.9, 0.3]];
+    let mut planner = RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg)
+        .unwrap()
+        .with_object_area(area);
+    let centre = Point3::new(0.6, 0.0, 0.085);
+    let RepushOutcome::Planned(plan) = planner
+        .first_from_another_side(&hand, &centre, &[], None)
+        .unwrap()
+    else {
+        panic!("expected a side that keeps the box in");
+    };
+    // The nearest turn comes first: from the +y side, pushing in -y (the
+    // box stays at x = 0.6).
+    assert!(
+        angle_between(plan.side_rad, FRAC_PI_2) < 1e-9,
+        "{}",
+        plan.side_rad
+    );
+    let after = centre - plan.push.normal.into_inner() * cfg.push_distance_m;
+    assert!(after.x >= area[0][0] && after.y >= area[0][1] && after.y <= area[1][1]);
+    // It became the first push's side, and it was not counted as a
+    // re-push: the -x and -y sides are left (+x is the side given up).
+    let mut at = plan.push.end_m;
+    let mut sides = Vec::new();
+    while let RepushOutcome::Planned(p) = planner.next(&at, &centre, &[], None).unwrap() {
+        at = p.push.end_m;
+        sides.push(p.side_rad);
+    }
+    assert_eq!(sides.len(), 2, "{sides:?}");
+    assert!(sides.iter().all(|s| angle_between(*s, 0.0) > 1e-6));
+}
+
+#[test]
+fn a_re_push_that_would_push_the_object_out_of_its_area_is_skipped() {
+    let cfg = PushConfig::default();
+    let (hand, contacts) = box_side([-1.0, 0.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    let shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    // Pushing from the -y side (in +y) would take the centre from y = 0 to
+    // 0.05, past the area's edge at 0.03.
+    let area = [[0.3, -0.3], [0.9, 0.03]];
+    let mut planner = RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg)
+        .unwrap()
+        .with_object_area(area);
+    let centre = Point3::new(0.65, 0.0, 0.085);
+    let mut at = first.end_m;
+    let mut sides = Vec::new();
+    while let RepushOutcome::Planned(p) = planner.next(&at, &centre, &[], None).unwrap() {
+        at = p.push.end_m;
+        sides.push(p.side_rad);
+    }
+    assert_eq!(sides.len(), 2, "{sides:?}");
+    assert!(
+        sides.iter().all(|s| angle_between(*s, -FRAC_PI_2) > 1e-6),
+        "the -y side was used: {sides:?}"
+    );
+}
