@@ -1,7 +1,8 @@
 //! `VerifyBimanual`: both hands grasp the candidate and classify it
 //! together (paper 003, III-B c).
 
-use handsight_planning::{synthesize_bimanual_grasp, GraspSynthesis};
+use handsight_perception::NEGATIVE_OBJECT;
+use handsight_planning::{synthesize_bimanual_grasp, GraspSynthesis, ObjectId};
 use handsight_robot::PerHand;
 
 use handsight_planning::{estimate_object_centre, PushConfig};
@@ -51,10 +52,9 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 
 /// Synthesises an opposing two-hand grasp from the contact as it lies now
 /// (its last 300 contact points, mirrored through the estimated centre;
-/// its own marks and any mark centred within `same_object_radius_m` of it
-/// are not obstacles;
-/// deterministic, narrowest axis first), moves
-/// both hands to it,
+/// its own marks, any mark centred within `same_object_radius_m` of it and
+/// marks labelled `negative` are not obstacles; deterministic, narrowest
+/// axis first), moves both hands to it,
 /// closes in to the 0.3 N contact threshold, records both hands and has
 /// the runtime classify the squeeze with both hands' tokens active.
 ///
@@ -92,18 +92,29 @@ impl StatefulAction for VerifyBimanual {
         let c = w
             .contact(id)
             .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
-        // The candidate's own marks, and marks whose centre lies within
+        // The candidate's own marks, marks whose centre lies within
         // `same_object_radius_m` of its estimated centre (another side of
-        // it, marked before it was recognised), are not obstacles to its
-        // grasp.
+        // it, marked before it was recognised), and marks the classifier
+        // called `negative` (no object: a phantom contact, or one that
+        // moved away) are not obstacles to its grasp. The hands' approach
+        // is guarded, so a touch on the way still ends it.
         let own = c.marks.clone();
         let centre = w.contact_centre_m(id);
         let radius = w.spec.runtime.same_object_radius_m;
+        let negative = w.spec.class_names.get(NEGATIVE_OBJECT).cloned();
+        let is_negative = |o: ObjectId| {
+            w.map
+                .object(o)
+                .is_ok_and(|m| negative.as_deref() == Some(m.label().class.as_str()))
+        };
         let regions: Vec<_> = w
             .map
             .collision_regions()
             .into_iter()
-            .filter(|r| r.object.is_none_or(|o| !own.contains(&o)))
+            .filter(|r| {
+                r.object
+                    .is_none_or(|o| !own.contains(&o) && !is_negative(o))
+            })
             .filter(|r| {
                 centre.is_none_or(|c| {
                     let m = nalgebra::center(&r.min_m, &r.max_m);
