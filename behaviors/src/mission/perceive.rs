@@ -28,6 +28,22 @@ pub fn hand_contacts(
     Ok(out)
 }
 
+/// The surfaces `hand`'s cells see at raw proximity above `near_raw`
+/// (force left out), without points within `table_band_m` of the table:
+/// what the sweep's near-surface rule watches.
+pub fn hand_near_surfaces(
+    hand: &HandObservation,
+    perception: &PerceptionConfig,
+    near_raw: f64,
+    table_z_m: f64,
+    table_band_m: f64,
+) -> Result<ContactSet, MissionError> {
+    let mut near = perception.clone();
+    near.contact.proximity_threshold = near_raw;
+    near.contact.force_threshold_n = f64::INFINITY;
+    hand_contacts(hand, &near, table_z_m, table_band_m)
+}
+
 /// `contacts` without the points that lie on the `other` hand (inside its
 /// box, planner half extents `half_extents_m` grown by `margin_m`): the
 /// skin sees the other hand when the two come close (where the arms'
@@ -125,5 +141,44 @@ mod tests {
         };
         let kept = without_other_hand(contacts, &other, [0.02, 0.045, 0.08], 0.02);
         assert_eq!(kept.cells, vec![3]);
+    }
+
+    #[test]
+    fn near_surfaces_are_the_cells_seeing_a_surface_above_the_near_threshold() {
+        use handsight_robot::{SkinFrame, SkinLayout};
+        let mut hand = HandObservation {
+            pose: EePose {
+                position_m: Vector3::new(0.3, 0.0, 0.1),
+                orientation: UnitQuaternion::from_axis_angle(
+                    &Vector3::y_axis(),
+                    std::f64::consts::FRAC_PI_2,
+                ),
+            },
+            skin: SkinFrame::idle(&SkinLayout::tomm_hand()),
+            ..HandObservation::default()
+        };
+        for c in hand.skin.cells.iter_mut() {
+            c.valid = true;
+        }
+        let mut sees = |k: usize, raw: f64, d: f64| {
+            let c = &mut hand.skin.cells[k];
+            c.proximity_raw = raw;
+            c.distance_m = Some(d);
+        };
+        sees(5, 0.7, 0.004); // palm cell, touching (raw 0.7 > 0.6)
+        sees(28, 0.35, 0.0105); // back cell, 1 cm off the object
+        sees(29, 0.25, 0.014); // back cell, below 0.3
+        sees(33, 0.08, 0.025); // fingertip, the table 2.5 cm below
+        hand.skin.cells[10].forces_n = [0.2; 3]; // pressed, sees nothing
+        let perception = PerceptionConfig::default();
+        let touching = hand_contacts(&hand, &perception, 0.0, 0.012).unwrap();
+        assert_eq!(touching.cells, vec![5, 10]);
+        let near = hand_near_surfaces(&hand, &perception, 0.3, 0.0, 0.012).unwrap();
+        assert_eq!(near.cells, vec![5, 28]);
+        // Each point lies along its cell's normal at the distance seen.
+        let pose = hand.pose.to_isometry();
+        let cell = pose * hand.skin.cells[28].pose_in_hand;
+        let expected = cell.translation.vector + cell.rotation * Vector3::z() * 0.0105;
+        assert!((near.points_m[1] - expected).norm() < 1e-9);
     }
 }

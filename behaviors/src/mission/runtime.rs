@@ -110,6 +110,7 @@ impl<R: Robot> Mission<R> {
             bimanual: None,
             encounters: PerHand::default(),
             fresh_contact_s: PerHand::default(),
+            near_surface_s: PerHand::default(),
             wrist_free_n: PerHand::new(None, None),
             blocked: PerHand::new(false, false),
             block_noted_s: PerHand::new(f64::NEG_INFINITY, f64::NEG_INFINITY),

@@ -32,6 +32,17 @@ pub struct RuntimeConfig {
     /// long, s: proximity contact on two or three cells that persists is an
     /// object the hand is pushing along.
     pub encounter_persist_s: f64,
+    /// ... or when more than `encounter_cells` cells have seen a surface
+    /// that is not marked, at raw proximity above this (0.3: about 12 mm
+    /// on the simulated skin, whose contact threshold 0.6 is about 5 mm),
+    /// for `near_persist_s`: an object that stays this near while the hand
+    /// sweeps travels with it, pushed where no cell is (the back's three
+    /// rows leave 1.3 cm strips bare at its edges; seen: a bleach bottle
+    /// and the target shoved along a lane and off the table's front edge,
+    /// four back cells reading the bottle at 10.5 mm for 10 s). 1.0: off.
+    pub near_proximity_raw: f64,
+    /// How long a near surface must persist to stop a sweep, s.
+    pub near_persist_s: f64,
     /// Time constant of the per-cell skin force baselines, s: while a cell
     /// sees no surface its reading is taken as its offset and followed
     /// with this time constant (see `SensorBaseline`); the wrist F/T bias
@@ -93,6 +104,8 @@ impl Default for RuntimeConfig {
             table_contact_band_m: 0.012,
             encounter_force_n: 0.3,
             encounter_persist_s: 0.2,
+            near_proximity_raw: 0.3,
+            near_persist_s: 0.5,
             skin_baseline_tau_s: 2.0,
             skin_free_distance_m: 0.015,
             wrist_tare: true,
@@ -146,6 +159,14 @@ impl RuntimeConfig {
                 true,
                 10.0,
             ),
+            (
+                "near_proximity_raw",
+                self.near_proximity_raw,
+                0.0,
+                false,
+                1.0,
+            ),
+            ("near_persist_s", self.near_persist_s, 0.0, true, 10.0),
             (
                 "skin_baseline_tau_s",
                 self.skin_baseline_tau_s,

@@ -3,9 +3,11 @@
 //! classified, and sweeps that meet an object open a new contact.
 
 use handsight_perception::{contact_onset, PushClassification, VoteOutcome};
+use handsight_planning::CollisionRegion;
 use handsight_robot::{Command, Hand, HandCommand, Twist};
 use nalgebra::{Point3, Vector3};
 
+use super::perceive::{hand_near_surfaces, without_other_hand};
 use super::world::{arm_of, ArmSlot, ArmTaskKind, BimanualKind};
 use super::{
     BeliefEvent, BeliefStage, ContactState, MissionClassifier, MissionError, MissionWorld,
@@ -266,6 +268,48 @@ fn wrist_blocked(
     blocked.then(|| off / off_n)
 }
 
+/// The points `hand`'s cells see at raw proximity above
+/// `runtime.near_proximity_raw` that lie within the map's bounds, outside
+/// every collision region (grown by 1 cm, as the sweep's contacts are
+/// judged) and off the other hand.
+fn near_unmarked(
+    w: &MissionWorld,
+    hand: Hand,
+    regions: &[CollisionRegion],
+) -> Result<Vec<Point3<f64>>, MissionError> {
+    let rt = &w.spec.runtime;
+    if rt.near_proximity_raw >= 1.0 {
+        return Ok(Vec::new());
+    }
+    let obs = &w.observation.hands[hand];
+    let seen = hand_near_surfaces(
+        obs,
+        &w.spec.perception,
+        rt.near_proximity_raw,
+        w.table_z_m(),
+        rt.table_contact_band_m,
+    )?;
+    let seen = without_other_hand(
+        seen,
+        &w.observation.hands[hand.other()],
+        w.spec.planning.hand.half_extents_m,
+        rt.other_hand_margin_m,
+    );
+    let [lo, hi] = w.map_bounds_xy_m();
+    Ok(seen
+        .points_m
+        .iter()
+        .map(|p| Point3::from(*p))
+        .filter(|p| {
+            let inside = p.x >= lo[0] && p.y >= lo[1] && p.x <= hi[0] && p.y <= hi[1];
+            inside
+                && !regions
+                    .iter()
+                    .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01))
+        })
+        .collect())
+}
+
 /// A press this close to the hand's last press is the same one again, m.
 const PRESS_AGAIN_M: f64 = 0.03;
 
@@ -352,12 +396,39 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     } else {
         w.fresh_contact_s[hand] += dt_s;
     }
+    // Surfaces seen near (not touched) that are not marked: persisting
+    // while the hand sweeps, they are an object it pushes along where no
+    // cell is.
+    let near = near_unmarked(w, hand, &regions)?;
+    let encounter_cells = w.spec.perception.contact.encounter_cells;
+    if near.len() > encounter_cells {
+        w.near_surface_s[hand] += dt_s;
+    } else {
+        w.near_surface_s[hand] = 0.0;
+    }
     let rt = &w.spec.runtime;
-    if fresh.len() > w.spec.perception.contact.encounter_cells
+    let near_persists = w.near_surface_s[hand] >= rt.near_persist_s;
+    if near_persists && fresh.len() <= encounter_cells {
+        let p = w.observation.hands[hand].pose.position_m;
+        w.note(format!(
+            "{} hand at {:?}: {} cells have seen an unmarked surface within raw proximity {} \
+             for {} s: met as an object",
+            hand.name(),
+            [p.x, p.y, p.z],
+            near.len(),
+            rt.near_proximity_raw,
+            rt.near_persist_s
+        ));
+        fresh = near;
+    }
+    let rt = &w.spec.runtime;
+    if near_persists
+        || fresh.len() > encounter_cells
         || (!fresh.is_empty()
             && (force_n >= rt.encounter_force_n
                 || w.fresh_contact_s[hand] >= rt.encounter_persist_s))
     {
+        w.near_surface_s[hand] = 0.0;
         w.fresh_contact_s[hand] = 0.0;
         let v = w.observation.hands[hand].twist.linear;
         let approach = (v.norm() > 1e-4).then_some(v);

@@ -107,6 +107,9 @@ pub struct MissionWorld {
     pub sweep_progress: PerHand<(f64, f64)>,
     /// How long each sweeping hand has felt fresh contact without a pause, s.
     pub fresh_contact_s: PerHand<f64>,
+    /// How long each sweeping hand has seen an unmarked surface near
+    /// (`runtime.near_proximity_raw`) without a pause, s.
+    pub near_surface_s: PerHand<f64>,
     /// Each hand's wrist force (world frame) while sweeping without skin
     /// contact, low-passed with `runtime.skin_baseline_tau_s`: its weight
     /// and the sensor's bias, against which a blocked hand shows.
