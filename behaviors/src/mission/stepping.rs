@@ -295,19 +295,24 @@ fn near_unmarked(
         w.spec.planning.hand.half_extents_m,
         rt.other_hand_margin_m,
     );
-    let [lo, hi] = w.map_bounds_xy_m();
+    let bounds = w.map_bounds_xy_m();
     Ok(seen
         .points_m
         .iter()
         .map(|p| Point3::from(*p))
-        .filter(|p| {
-            let inside = p.x >= lo[0] && p.y >= lo[1] && p.x <= hi[0] && p.y <= hi[1];
-            inside
-                && !regions
-                    .iter()
-                    .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01))
-        })
+        .filter(|p| !counts_as_marked(p, bounds, regions))
         .collect())
+}
+
+/// Whether the sweep treats point `p` as marked: beyond the map's
+/// table-plane `bounds` (`[min, max]`), or within 1 cm of a collision
+/// region.
+fn counts_as_marked(p: &Point3<f64>, [lo, hi]: [[f64; 2]; 2], regions: &[CollisionRegion]) -> bool {
+    let outside = p.x < lo[0] || p.y < lo[1] || p.x > hi[0] || p.y > hi[1];
+    outside
+        || regions
+            .iter()
+            .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01))
 }
 
 /// A press this close to the hand's last press is the same one again, m.
@@ -329,14 +334,10 @@ fn sweep(w: &mut MissionWorld, hand: Hand, dt_s: f64) -> Result<HandCommand, Mis
     // workspace) are outside the search: the map cannot mark them, so as
     // fresh points they would be met as a new contact every cycle. They
     // count as marked: pressed hard they re-plan, else the stall rule.
-    let [lo, hi] = w.map_bounds_xy_m();
+    let bounds = w.map_bounds_xy_m();
     for (k, p) in set.cells.iter().zip(&set.points_m) {
         let p = Point3::from(*p);
-        let outside = p.x < lo[0] || p.y < lo[1] || p.x > hi[0] || p.y > hi[1];
-        let marked = outside
-            || regions
-                .iter()
-                .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01));
+        let marked = counts_as_marked(&p, bounds, &regions);
         let cell_force_n = cells.get(*k).map_or(0.0, |c| c.total_force_n().max(0.0));
         if !marked {
             fresh.push(p);

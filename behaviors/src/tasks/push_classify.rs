@@ -3,17 +3,17 @@
 use handsight_planning::{
     estimate_object_centre, plan_push, pushes_further_out, HandShape, RepushOutcome, RepushPlanner,
 };
-use nalgebra::{Isometry3, Translation3};
 
 use crate::mission::{arm_of, inside_workspace, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
 
 /// How far inside the workspace box a push must end, m.
 pub const WORKSPACE_MARGIN_M: f64 = 0.03;
-use crate::skills::{PathFollower, PushSkill};
+use crate::skills::PushSkill;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
 use super::arm_task_poll::{halt_arm_task, poll_arm_task};
+use super::repush::reposition_to;
 use super::task_context::{contact_port, hand_port, need, read_contact, read_hand};
 
 /// Plans the push of eq. 3 from the contact points met (about 5 cm along
@@ -159,15 +159,8 @@ impl StatefulAction for PushClassify {
             [end.x, end.y, end.z],
             side.side_rad.to_degrees()
         ));
-        let orientation = w.observation.hands[hand].pose.orientation;
-        let waypoints: Vec<Isometry3<f64>> = side
-            .reposition_m
-            .iter()
-            .chain(std::iter::once(&side.push.start_m))
-            .map(|p| Isometry3::from_parts(Translation3::from(p.coords), orientation))
-            .collect();
-        let path = PathFollower::new(waypoints, skills.transit_speed_m_per_s);
-        let length = path.remaining_length_m(&w.observation.hands[hand].pose);
+        let pose = w.observation.hands[hand].pose;
+        let kind = reposition_to(&side, &pose, pose.orientation, &skills);
         let Some(c) = w.contact_mut(id) else {
             return Err(NodeError::new(format!("PushClassify: no contact {id}")));
         };
@@ -175,12 +168,7 @@ impl StatefulAction for PushClassify {
         c.first_push = Some(side.push);
         w.arms[hand] = ArmSlot::Task(ArmTask {
             contact: id,
-            kind: ArmTaskKind::Reposition {
-                path,
-                direction: side.push.direction().into_inner(),
-                elapsed_s: 0.0,
-                timeout_s: skills.timeout_s(length / skills.transit_speed_m_per_s),
-            },
+            kind,
             outcome: None,
         });
         Ok(NodeStatus::Running)

@@ -1,15 +1,41 @@
 //! `Repush`: go round the object and push it again on a new side.
 
-use handsight_planning::{estimate_object_centre, RepushOutcome};
-use nalgebra::{Isometry3, Translation3, Unit};
+use handsight_planning::{estimate_object_centre, RepushOutcome, RepushPlan};
+use handsight_robot::EePose;
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion};
 
 use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
-use crate::skills::PathFollower;
+use crate::skills::{PathFollower, SkillsConfig};
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
 use super::arm_task_poll::{halt_arm_task, poll_arm_task};
 use super::task_context::{contact_port, hand_port, need, read_contact, read_hand};
+
+/// The arm task that moves the hand (now at `pose`, held at `orientation`)
+/// along `plan`'s way round the object to its push's start, at transit
+/// speed, then pushes (`PushClassify` going round uses it too).
+pub(super) fn reposition_to(
+    plan: &RepushPlan,
+    pose: &EePose,
+    orientation: UnitQuaternion<f64>,
+    skills: &SkillsConfig,
+) -> ArmTaskKind {
+    let waypoints: Vec<Isometry3<f64>> = plan
+        .reposition_m
+        .iter()
+        .chain(std::iter::once(&plan.push.start_m))
+        .map(|p| Isometry3::from_parts(Translation3::from(p.coords), orientation))
+        .collect();
+    let path = PathFollower::new(waypoints, skills.transit_speed_m_per_s);
+    let length = path.remaining_length_m(pose);
+    ArmTaskKind::Reposition {
+        path,
+        direction: plan.push.direction().into_inner(),
+        elapsed_s: 0.0,
+        timeout_s: skills.timeout_s(length / skills.transit_speed_m_per_s),
+    }
+}
 
 /// Plans the next re-push (paper 003: translate the hand tangentially
 /// round the estimated object centre, then push along the new normal),
@@ -88,22 +114,10 @@ impl StatefulAction for Repush {
                 return Ok(NodeStatus::Failure);
             }
         };
-        let waypoints: Vec<Isometry3<f64>> = plan
-            .reposition_m
-            .iter()
-            .chain(std::iter::once(&plan.push.start_m))
-            .map(|p| Isometry3::from_parts(Translation3::from(p.coords), orientation))
-            .collect();
-        let path = PathFollower::new(waypoints, skills.transit_speed_m_per_s);
-        let length = path.remaining_length_m(&w.observation.hands[hand].pose);
+        let kind = reposition_to(&plan, &w.observation.hands[hand].pose, orientation, &skills);
         w.arms[hand] = ArmSlot::Task(ArmTask {
             contact: id,
-            kind: ArmTaskKind::Reposition {
-                path,
-                direction: plan.push.direction().into_inner(),
-                elapsed_s: 0.0,
-                timeout_s: skills.timeout_s(length / skills.transit_speed_m_per_s),
-            },
+            kind,
             outcome: None,
         });
         Ok(NodeStatus::Running)
