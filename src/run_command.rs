@@ -23,6 +23,7 @@ use handsight_planning::MapSnapshot;
 use handsight_robot::{Hand, Robot};
 use handsight_sim::{GroundTruth, Scene, SimRobot};
 
+use crate::dataset::{HarvestSummary, MissionHarvest, Split};
 use crate::interrupt;
 use crate::mission_file::{ClassifierChoice, LoadedMission};
 use crate::recording::MissionRecording;
@@ -80,6 +81,8 @@ pub struct RunOutput {
     pub map: MapSnapshot,
     /// The true objects at the end, for the summary figure (simulator only).
     pub truth: Vec<TrueObject>,
+    /// What the mission's harvest wrote, if it was harvested.
+    pub harvest: Option<HarvestSummary>,
 }
 
 /// Hooks into the cycle loop: the status line, the interrupt flag and a
@@ -170,7 +173,7 @@ fn sim_classifier(
 fn drive<R: Robot>(
     mission: &mut Mission<R>,
     hooks: RunHooks<'_>,
-    mut watch: impl FnMut(&Mission<R>),
+    mut watch: impl FnMut(&Mission<R>) -> anyhow::Result<()>,
 ) -> anyhow::Result<f64> {
     let RunHooks {
         mut status,
@@ -194,7 +197,7 @@ fn drive<R: Robot>(
         if let Some(sink) = on_cycle.as_deref_mut() {
             sink(mission.cycle())?;
         }
-        watch(mission);
+        watch(mission)?;
         if outcome.is_some() {
             break;
         }
@@ -232,16 +235,31 @@ fn settle<R: Robot>(mission: &mut Mission<R>) -> anyhow::Result<f64> {
     Ok(waited_s)
 }
 
+/// Where a simulated mission's classifications go as labelled classifier
+/// data ([`MissionHarvest`]).
+#[derive(Clone, Debug)]
+pub struct HarvestTarget {
+    /// The recording to write.
+    pub path: PathBuf,
+    /// Its split.
+    pub split: Split,
+}
+
 /// Runs `loaded` on the simulator over `scene` to its end, then scores it
-/// against the simulator's ground truth.
+/// against the simulator's ground truth; with `harvest`, also writes the
+/// mission's classifications as a labelled data-set recording.
 pub fn run_sim(
     loaded: &LoadedMission,
     scene: &Scene,
     hooks: RunHooks<'_>,
+    harvest: Option<&HarvestTarget>,
 ) -> anyhow::Result<RunOutput> {
     let robot = SimRobot::new(loaded.sim.clone(), scene).context("building the simulator")?;
     let truth = SimTruth::new(&loaded.catalogue, &robot);
     let start = robot.ground_truth();
+    let mut harvest = harvest
+        .map(|h| MissionHarvest::create(&h.path, loaded.spec.seed, h.split, truth.clone(), &robot))
+        .transpose()?;
     let classifier = sim_classifier(loaded, &truth)?;
     let mut mission = Mission::new(loaded.spec.clone(), robot, classifier)
         .map_err(|e| anyhow!("{}: {e}", loaded.path.display()))?;
@@ -254,7 +272,12 @@ pub fn run_sim(
                 .entry(b.contact_id)
                 .or_insert_with(|| m.robot().ground_truth());
         }
+        match harvest.as_mut() {
+            Some(h) => h.observe(m),
+            None => Ok(()),
+        }
     })?;
+    let harvested = harvest.map(MissionHarvest::finish).transpose()?;
     let mut report = mission.report(wall_s);
     // Scored as the mission ended (the object still held), then the hands
     // are let come to rest.
@@ -286,6 +309,7 @@ pub fn run_sim(
         report,
         map: mission.map_snapshot(),
         truth: truth_objects,
+        harvest: harvested,
     })
 }
 
@@ -318,7 +342,7 @@ fn run_ros2(loaded: &LoadedMission, hooks: RunHooks<'_>) -> anyhow::Result<RunOu
         },
     )
     .map_err(|e| anyhow!("{}: {e}", loaded.path.display()))?;
-    let wall_s = drive(&mut mission, hooks, |_| {})?;
+    let wall_s = drive(&mut mission, hooks, |_| Ok(()))?;
     let report = mission.report(wall_s);
     // The robot may be the reason the mission ended (stale sensors, a node
     // that went away): the safe stop has been commanded, and the report is
@@ -330,6 +354,7 @@ fn run_ros2(loaded: &LoadedMission, hooks: RunHooks<'_>) -> anyhow::Result<RunOu
         report,
         map: mission.map_snapshot(),
         truth: Vec::new(),
+        harvest: None,
     })
 }
 
@@ -409,7 +434,7 @@ fn run_checked(args: &RunArgs) -> anyhow::Result<ExitCode> {
         on_cycle: Some(&mut record),
     };
     let result = match &scene {
-        Some(scene) => run_sim(&loaded, scene, hooks),
+        Some(scene) => run_sim(&loaded, scene, hooks, None),
         None => run_ros2(&loaded, hooks),
     };
     let run = match result {

@@ -40,8 +40,9 @@ impl SimTruth {
         }
     }
 
-    /// The label of object `i` of `truth`.
-    fn label_of(&self, truth: &GroundTruth, i: usize) -> Label {
+    /// The label of object `i` of `truth` (the negative class for an
+    /// object outside the catalogue).
+    pub fn label_of(&self, truth: &GroundTruth, i: usize) -> Label {
         let o = &truth.objects[i];
         let object = self
             .class_names
@@ -81,6 +82,14 @@ impl SimTruth {
     /// [`label_near_truth`](Self::label_near_truth) at the robot's current frame.
     pub fn label_near(&self, robot: &SimRobot, point_m: [f64; 3], radius_m: f64) -> Label {
         self.label_near_truth(&robot.ground_truth(), point_m, radius_m)
+    }
+
+    /// The catalogue name of object class `object` (`negative` past the
+    /// catalogue).
+    pub fn object_name(&self, object: usize) -> &str {
+        self.class_names
+            .get(object)
+            .map_or("negative", |n| n.as_str())
     }
 
     /// A label as the report writes it.

@@ -221,3 +221,91 @@ fn bad_inputs_are_named() {
     assert!(err.contains("training.max_epochs"), "{err}");
     let _ = std::fs::remove_dir_all(&base);
 }
+
+/// `campaign --harvest`: each mission's classified pushes and squeezes come
+/// out as a data-set recording, labelled from the simulator with objects
+/// the mission really met, split as asked, and the classifier's report
+/// scores them as mission recordings.
+#[test]
+fn a_campaign_harvests_its_classifications_with_true_labels() {
+    let base = temp_dir("harvest");
+    let (harvest, campaign, eval) = (base.join("h"), base.join("c"), base.join("e"));
+    let stdout = ok(&handsight(&[
+        "campaign",
+        "tests/missions/campaign_small.toml",
+        "--runs",
+        "2",
+        "--seed",
+        "9",
+        "--jobs",
+        "2",
+        "--summaries",
+        "--out",
+        campaign.to_str().unwrap(),
+        "--harvest",
+        harvest.to_str().unwrap(),
+        "--harvest-split",
+        "test",
+    ]));
+    assert!(stdout.contains("harvested "), "{stdout}");
+    let files = recordings(&harvest);
+    assert_eq!(files.len(), 2, "one recording per mission: {files:?}");
+    let mut segments = 0;
+    for index in ["000", "001"] {
+        let report: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(campaign.join("missions").join(index).join("report.json"))
+                .unwrap(),
+        )
+        .unwrap();
+        let seed = report["seed"].as_u64().unwrap();
+        let path = harvest.join(format!("mission_{seed:016x}.mcap"));
+        let mut reader = handsight_bridge::mcap::RecordingReader::open(&path).unwrap();
+        for m in reader.by_ref() {
+            let _ = m;
+        }
+        assert!(reader.stop().is_none(), "{path:?} read to its end");
+        let labels: serde_json::Value = reader
+            .metadata()
+            .iter()
+            .find(|(name, _)| name == "handsight.dataset_labels")
+            .map(|(_, m)| serde_json::from_str(&m["labels"]).unwrap())
+            .expect("labels record");
+        assert_eq!(labels["source"], "mission");
+        assert_eq!(labels["split"], "test");
+        assert_eq!(labels["seed"].as_u64(), Some(seed));
+        let met: Vec<&str> = report["ground_truth"]["contacts"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c[1]["object"].as_str().unwrap())
+            .collect();
+        for s in labels["segments"].as_array().unwrap() {
+            let name = s["object_name"].as_str().unwrap();
+            assert!(met.contains(&name), "{name} not among {met:?}");
+            assert!(s["start_ns"].as_u64() < s["end_ns"].as_u64());
+            segments += 1;
+        }
+    }
+    assert!(segments >= 2, "{segments} segments harvested");
+    let out = ok(&handsight(&[
+        "eval",
+        "classifier",
+        "models/classifier",
+        harvest.to_str().unwrap(),
+        "--ablation",
+        "M12345",
+        "--out",
+        eval.to_str().unwrap(),
+    ]));
+    assert!(out.contains("windows from mission recordings"), "{out}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(eval.join("report.json")).unwrap()).unwrap();
+    let windows = report["windows"]["count"].as_u64().unwrap();
+    assert!(windows > 0);
+    assert_eq!(
+        report["by_source"]["mission"]["windows"]["count"].as_u64(),
+        Some(windows)
+    );
+    assert!(report["by_source"].get("generated").is_none());
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -16,8 +16,9 @@ use super::{
     merge, plan_missions, write_figures, CampaignFile, CampaignRun, Journal, JournalHeader,
     MissionPlan, Shard, JOURNAL_FILE,
 };
+use crate::dataset::{HarvestSummary, Split, MIN_TOUCH_FRAMES};
 use crate::mission_file::{random_scene, LoadedMission, TargetPresence};
-use crate::run_command::{run_sim, write_outputs, RunHooks};
+use crate::run_command::{run_sim, write_outputs, HarvestTarget, RunHooks};
 
 /// Arguments of `handsight campaign`.
 #[derive(Args)]
@@ -76,6 +77,39 @@ struct RunCampaignArgs {
     /// into `OUT/missions/NNN/`, NNN the mission index, to look into one.
     #[arg(long)]
     summaries: bool,
+    /// Also write each mission's pushes, re-pushes and verification
+    /// squeezes as a labelled classifier data-set recording (simulator
+    /// truth) into this folder, `mission_<seed>.mcap` per mission.
+    #[arg(long)]
+    harvest: Option<PathBuf>,
+    /// The split the harvested recordings are labelled with.
+    #[arg(long, default_value = "train", value_parser = parse_split)]
+    harvest_split: Split,
+}
+
+fn parse_split(s: &str) -> Result<Split, String> {
+    match s {
+        "train" => Ok(Split::Train),
+        "validation" => Ok(Split::Validation),
+        "test" => Ok(Split::Test),
+        other => Err(format!("split `{other}`: allowed train, validation, test")),
+    }
+}
+
+/// Where a campaign's missions are harvested to.
+#[derive(Clone, Copy)]
+pub struct Harvest<'a> {
+    /// The folder.
+    pub dir: &'a Path,
+    /// The split their recordings are labelled with.
+    pub split: Split,
+}
+
+/// Segments and dropped classifications harvested so far.
+#[derive(Default)]
+struct HarvestCount {
+    segments: AtomicUsize,
+    dropped: AtomicUsize,
 }
 
 fn policy_name(p: FusionRule) -> &'static str {
@@ -138,7 +172,8 @@ pub fn run_planned(
     loaded: &LoadedMission,
     plan: MissionPlan,
     summaries: Option<&Path>,
-) -> CampaignRun {
+    harvest: Option<Harvest<'_>>,
+) -> (CampaignRun, Option<HarvestSummary>) {
     let attempt = || -> anyhow::Result<_> {
         let mut mission = loaded.clone();
         mission.spec.seed = plan.seed;
@@ -151,26 +186,31 @@ pub fn run_planned(
             plan.presence,
             plan.seed,
         )?;
-        let run = run_sim(&mission, &scene, RunHooks::default())?;
+        let target = harvest.map(|h| HarvestTarget {
+            path: h.dir.join(format!("mission_{:016x}.mcap", plan.seed)),
+            split: h.split,
+        });
+        let run = run_sim(&mission, &scene, RunHooks::default(), target.as_ref())?;
         if let Some(dir) = summaries {
             let dir = dir.join(format!("{:03}", plan.index));
             std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
             write_outputs(&dir, &run)?;
         }
-        Ok(run.report)
+        Ok((run.report, run.harvest))
     };
-    let (report, error) = match attempt() {
-        Ok(r) => (Some(r), None),
-        Err(e) => (None, Some(format!("{e:#}"))),
+    let (report, harvested, error) = match attempt() {
+        Ok((r, h)) => (Some(r), h, None),
+        Err(e) => (None, None, Some(format!("{e:#}"))),
     };
-    CampaignRun {
+    let run = CampaignRun {
         index: plan.index,
         seed: plan.seed,
         objects: plan.objects,
         target_present: plan.presence == TargetPresence::Present,
         report,
         error,
-    }
+    };
+    (run, harvested)
 }
 
 fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
@@ -223,6 +263,14 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
         .copied()
         .collect();
     let summaries = args.summaries.then(|| out.join("missions"));
+    if let Some(dir) = &args.harvest {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let harvest = args.harvest.as_deref().map(|dir| Harvest {
+        dir,
+        split: args.harvest_split,
+    });
+    let harvested = HarvestCount::default();
     let bar = ProgressBar::new(todo.len() as u64);
     bar.set_style(
         ProgressStyle::with_template(
@@ -242,7 +290,11 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
     let ran: Vec<anyhow::Result<CampaignRun>> = pool.install(|| {
         todo.par_iter()
             .map(|plan| {
-                let run = run_planned(&loaded, *plan, summaries.as_deref());
+                let (run, h) = run_planned(&loaded, *plan, summaries.as_deref(), harvest);
+                if let Some(h) = h {
+                    harvested.segments.fetch_add(h.segments, Ordering::Relaxed);
+                    harvested.dropped.fetch_add(h.dropped, Ordering::Relaxed);
+                }
                 journal.append(&run)?;
                 bar.inc(1);
                 if log_each {
@@ -286,6 +338,17 @@ fn run_campaign(args: &RunCampaignArgs) -> anyhow::Result<()> {
         path.display(),
         figures.len()
     );
+    if let Some(h) = harvest {
+        println!(
+            "harvested {} segments ({} classifications dropped: no object touched {} frames) \
+             into {} as split {}",
+            harvested.segments.load(Ordering::Relaxed),
+            harvested.dropped.load(Ordering::Relaxed),
+            MIN_TOUCH_FRAMES,
+            h.dir.display(),
+            h.split.name()
+        );
+    }
     for m in file.missions.iter().filter(|m| m.error.is_some()) {
         eprintln!(
             "mission {} (seed {}): {}",

@@ -32,7 +32,9 @@ use nalgebra::{Point3, UnitQuaternion, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::recording::{segment_time_ns, RecordingLabels, RecordingWriter, Segment, SegmentKind};
+use super::recording::{
+    segment_time_ns, RecordingLabels, RecordingSource, RecordingWriter, Segment, SegmentKind,
+};
 use super::scenario::{Category, Configs, Scenario};
 
 /// Control period, s (the mission's 100 Hz).
@@ -41,7 +43,7 @@ const DT_S: f64 = 0.01;
 const PARKED_Z_M: f64 = 0.45;
 /// Frames with contact a segment needs to count as touching the object
 /// (fewer: the windows would be mostly empty space under an object label).
-const MIN_TOUCH_FRAMES: usize = 30;
+pub const MIN_TOUCH_FRAMES: usize = 30;
 
 /// What one recording produced.
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -381,6 +383,7 @@ pub fn run_episode(
     let labels = RecordingLabels {
         seed: scenario.seed,
         split: scenario.split,
+        source: RecordingSource::Generated,
         segments: std::mem::take(&mut d.segments),
     };
     d.writer.finish(&labels)?;

@@ -8,18 +8,31 @@ use anyhow::{bail, Context};
 use handsight_perception::{ContactConfig, Example, RepresentationConfig, WindowingConfig};
 use rayon::prelude::*;
 
-use super::{LoadedRecording, SegmentKind, Split};
+use super::{LoadedRecording, RecordingSource, SegmentKind, Split};
 
-/// One recording's split, seed and windows (segment index, kind, window).
-type RecordingWindows = (Split, u64, Vec<(usize, SegmentKind, Example)>);
+/// Where a window came from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Origin {
+    /// What made its recording.
+    pub source: RecordingSource,
+    /// The recording's seed.
+    pub seed: u64,
+    /// The segment's index in the recording.
+    pub segment: usize,
+    /// The segment's motion.
+    pub kind: SegmentKind,
+}
+
+/// One recording's split and windows with their origins.
+type RecordingWindows = (Split, Vec<(Origin, Example)>);
 
 /// One split's windows, with what each came from.
 #[derive(Debug, Default)]
 pub struct SplitExamples {
     /// The windows.
     pub examples: Vec<Example>,
-    /// Per window: recording seed, segment index and kind.
-    pub origins: Vec<(u64, usize, SegmentKind)>,
+    /// Per window: where it came from.
+    pub origins: Vec<Origin>,
     /// Recordings read.
     pub recordings: usize,
 }
@@ -68,25 +81,33 @@ pub fn load_split(
             if !keep.contains(&rec.labels.split) {
                 return Ok(None);
             }
-            let kinds: Vec<SegmentKind> = rec.labels.segments.iter().map(|s| s.kind).collect();
+            let labels = &rec.labels;
             let examples = rec
                 .examples(representation, windowing, contact, path)?
                 .into_iter()
-                .map(|(si, e)| (si, kinds[si], e))
+                .map(|(si, e)| {
+                    let origin = Origin {
+                        source: labels.source,
+                        seed: labels.seed,
+                        segment: si,
+                        kind: labels.segments[si].kind,
+                    };
+                    (origin, e)
+                })
                 .collect();
-            Ok(Some((rec.labels.split, rec.labels.seed, examples)))
+            Ok(Some((labels.split, examples)))
         })
         .collect::<anyhow::Result<_>>()?;
     let mut out = LoadedSplit::default();
-    for (split, seed, examples) in read.into_iter().flatten() {
+    for (split, examples) in read.into_iter().flatten() {
         let target = match split {
             Split::Train => &mut out.train,
             Split::Validation => &mut out.validation,
             Split::Test => &mut out.test,
         };
         target.recordings += 1;
-        for (si, kind, e) in examples {
-            target.origins.push((seed, si, kind));
+        for (origin, e) in examples {
+            target.origins.push(origin);
             target.examples.push(e);
         }
     }

@@ -6,14 +6,17 @@
 mod config;
 mod episode;
 mod generate;
+mod harvest;
 mod load;
 mod recording;
 mod report;
 mod scenario;
 
 pub use config::{DatasetConfig, Split};
+pub use episode::MIN_TOUCH_FRAMES;
 pub use generate::generate;
+pub use harvest::{HarvestSummary, MissionHarvest};
 pub use load::load_split;
-pub use recording::{LoadedRecording, SegmentKind};
+pub use recording::{LoadedRecording, RecordingSource, SegmentKind};
 pub use report::{markdown, report, write_report, ClassifierReport};
 pub use scenario::{Configs, Scenario};

@@ -51,6 +51,29 @@ pub enum SegmentKind {
     Negative,
 }
 
+/// What made a recording.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, PartialOrd, Ord, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RecordingSource {
+    /// `handsight dataset generate`: one object, scripted sweeps, pushes
+    /// and a squeeze.
+    #[default]
+    Generated,
+    /// A simulated mission's own pushes and verification squeezes
+    /// (`handsight campaign --harvest`), labelled from the simulator.
+    Mission,
+}
+
+impl RecordingSource {
+    /// Lower-case name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Generated => "generated",
+            Self::Mission => "mission",
+        }
+    }
+}
+
 /// One labelled motion in a recording.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -79,6 +102,9 @@ pub struct RecordingLabels {
     pub seed: u64,
     /// Its split.
     pub split: Split,
+    /// What made it (recordings from before the field: the generator).
+    #[serde(default)]
+    pub source: RecordingSource,
     /// Its segments, in time order.
     pub segments: Vec<Segment>,
 }

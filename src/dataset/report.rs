@@ -18,7 +18,8 @@ use handsight_perception::{
 };
 use serde::{Deserialize, Serialize};
 
-use super::SegmentKind;
+use super::load::Origin;
+use super::RecordingSource;
 
 /// Windows classified per call (bounded memory).
 const CHUNK: usize = 64;
@@ -36,6 +37,18 @@ pub struct Accuracies {
     pub count: usize,
 }
 
+/// An (object, weight) class pair.
+type Pair = (usize, usize);
+
+/// Accuracies over one recording source's windows and segments.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct SourceAccuracies {
+    /// Per window.
+    pub windows: Accuracies,
+    /// Per segment, majority vote.
+    pub segments: Accuracies,
+}
+
 /// The full report of a model on one split.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct ClassifierReport {
@@ -45,6 +58,10 @@ pub struct ClassifierReport {
     pub segments: Accuracies,
     /// Per segment kind (push, repush, squeeze, negative), per window.
     pub by_kind: BTreeMap<String, Accuracies>,
+    /// Per recording source (`generated`, `mission`), per window and per
+    /// segment (majority vote).
+    #[serde(default)]
+    pub by_source: BTreeMap<String, SourceAccuracies>,
     /// Precision of each weight class (none, light, medium, heavy) over
     /// windows: right predictions of the class / predictions of the class.
     pub weight_precision: BTreeMap<String, f64>,
@@ -131,12 +148,13 @@ fn vote(preds: &[(usize, usize)]) -> (usize, usize) {
     (pick(&objects), pick(&weights))
 }
 
-/// The report of `model` on `examples`, whose origins (recording seed,
-/// segment index, kind) are in `origins`; `subsets` are the ablation's.
+/// The report of `model` on `examples`, whose origins (source, recording
+/// seed, segment index, kind) are in `origins`; `subsets` are the
+/// ablation's.
 pub fn report(
     model: &LearnedClassifier,
     examples: &[Example],
-    origins: &[(u64, usize, SegmentKind)],
+    origins: &[Origin],
     subsets: &[String],
 ) -> anyhow::Result<ClassifierReport> {
     let truth: Vec<(usize, usize)> = examples
@@ -166,27 +184,51 @@ pub fn report(
             .insert(class.name().to_string(), precision);
     }
     let mut kinds: BTreeMap<String, Vec<usize>> = BTreeMap::new();
-    let mut segments: BTreeMap<(u64, usize), Vec<usize>> = BTreeMap::new();
-    for (i, (seed, seg, kind)) in origins.iter().enumerate() {
-        let name = serde_json::to_value(kind)?
+    let mut segments: BTreeMap<(RecordingSource, u64, usize), Vec<usize>> = BTreeMap::new();
+    for (i, o) in origins.iter().enumerate() {
+        let name = serde_json::to_value(o.kind)?
             .as_str()
             .unwrap_or("unknown")
             .to_string();
         kinds.entry(name).or_default().push(i);
-        segments.entry((*seed, *seg)).or_default().push(i);
+        segments
+            .entry((o.source, o.seed, o.segment))
+            .or_default()
+            .push(i);
     }
     for (name, idx) in kinds {
         let acc = accuracies(idx.iter().map(|&i| (&preds[i], truth[i])));
         r.by_kind.insert(name, acc);
     }
-    let voted: Vec<((usize, usize), (usize, usize))> = segments
-        .values()
-        .map(|idx| {
+    let voted: Vec<(RecordingSource, Pair, Pair)> = segments
+        .iter()
+        .map(|((source, _, _), idx)| {
             let p: Vec<(usize, usize)> = idx.iter().map(|&i| preds[i]).collect();
-            (vote(&p), truth[idx[0]])
+            (*source, vote(&p), truth[idx[0]])
         })
         .collect();
-    r.segments = accuracies(voted.iter().map(|(p, t)| (p, *t)));
+    r.segments = accuracies(voted.iter().map(|(_, p, t)| (p, *t)));
+    let sources: std::collections::BTreeSet<RecordingSource> =
+        origins.iter().map(|o| o.source).collect();
+    for source in sources {
+        let windows = accuracies(
+            origins
+                .iter()
+                .enumerate()
+                .filter(|(_, o)| o.source == source)
+                .map(|(i, _)| (&preds[i], truth[i])),
+        );
+        let segments = accuracies(
+            voted
+                .iter()
+                .filter(|(s, _, _)| *s == source)
+                .map(|(_, p, t)| (p, *t)),
+        );
+        r.by_source.insert(
+            source.name().to_string(),
+            SourceAccuracies { windows, segments },
+        );
+    }
     for name in subsets {
         let a =
             Availability::from_subset(name).with_context(|| format!("ablation subset `{name}`"))?;
@@ -310,6 +352,14 @@ pub fn markdown(report: &ClassifierReport) -> String {
     row(&mut s, "segments (majority vote)", &report.segments);
     for (k, a) in &report.by_kind {
         row(&mut s, &format!("windows of {k}"), a);
+    }
+    for (k, a) in &report.by_source {
+        row(&mut s, &format!("windows from {k} recordings"), &a.windows);
+        row(
+            &mut s,
+            &format!("segments from {k} recordings"),
+            &a.segments,
+        );
     }
     s.push_str(
         "\nWeight precision per class (Table II style):\n\n| class | precision |\n| --- | --- |\n",

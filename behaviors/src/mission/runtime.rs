@@ -402,6 +402,13 @@ impl<R: Robot> Mission<R> {
         &self.record
     }
 
+    /// The last cycle's observation after the sensor baselines (skin
+    /// offsets, wrist tare): what perception and the classifier read. The
+    /// cycle record holds the raw one.
+    pub fn corrected_observation(&self) -> &Observation {
+        &self.corrected
+    }
+
     /// Interrupt (Ctrl-C): at the next step the tree is halted, both hands
     /// get zero twist (they stop where they are; a grip is held, not
     /// opened, since the hands do not move apart) and the mission ends
