@@ -21,6 +21,7 @@ mod safety;
 mod sensor_baseline;
 mod spec;
 mod stepping;
+mod sweep;
 mod world;
 
 pub use classifier::{MissionClassifier, TruthSource, TRUTH_RADIUS_M};
