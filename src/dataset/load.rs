@@ -24,7 +24,7 @@ pub struct Origin {
 }
 
 /// One recording's split and windows with their origins.
-type RecordingWindows = (Split, Vec<(Origin, Example)>);
+type RecordingWindows = (Split, RecordingSource, Vec<(Origin, Example)>);
 
 /// One split's windows, with what each came from.
 #[derive(Debug, Default)]
@@ -35,6 +35,8 @@ pub struct SplitExamples {
     pub origins: Vec<Origin>,
     /// Recordings read.
     pub recordings: usize,
+    /// Of them, harvested from missions (`campaign --harvest`).
+    pub mission_recordings: usize,
 }
 
 /// A data set read back.
@@ -95,17 +97,20 @@ pub fn load_split(
                     (origin, e)
                 })
                 .collect();
-            Ok(Some((labels.split, examples)))
+            Ok(Some((labels.split, labels.source, examples)))
         })
         .collect::<anyhow::Result<_>>()?;
     let mut out = LoadedSplit::default();
-    for (split, examples) in read.into_iter().flatten() {
+    for (split, source, examples) in read.into_iter().flatten() {
         let target = match split {
             Split::Train => &mut out.train,
             Split::Validation => &mut out.validation,
             Split::Test => &mut out.test,
         };
         target.recordings += 1;
+        if source == RecordingSource::Mission {
+            target.mission_recordings += 1;
+        }
         for (origin, e) in examples {
             target.origins.push(origin);
             target.examples.push(e);
