@@ -4,9 +4,10 @@
 //! mission: the mission must halt safely and say so in its report. Own ROS
 //! domain id (46), every wait bounded.
 //!
-//! The classifier is an untrained network (no model is committed yet): the
-//! node dies during the first seconds of exploration, before any push asks
-//! the classifier anything.
+//! The stale-sensor test's classifier is an untrained network: the node
+//! dies during the first seconds of exploration, before any push asks the
+//! classifier anything. The retrieval test uses the committed model and
+//! its own domain id (47).
 
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -140,7 +141,9 @@ fn handsight() -> Process {
 
 #[test]
 fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
-    let dir = temp_dir();
+    // Its own folder: the retrieval test of this file runs beside it.
+    let dir = temp_dir().join("stale");
+    std::fs::create_dir_all(&dir).unwrap();
     let model = dir.join("model");
     untrained_model(&model);
     let mission = mission_file(&dir, &model);
@@ -241,10 +244,6 @@ fn killing_the_node_mid_mission_halts_it_with_the_stale_sensor_in_the_report() {
 }
 
 #[test]
-#[ignore = "the committed model retrieves this can in process (186 s simulated) but not reliably \
-            over DDS, where frames come at wall-clock rate and the pushes differ a little: two runs \
-            on 2026-12-15 took it for a paper cup (not_found) and ran out of time (issue 7); \
-            cargo test --release --test ros2_mission -- --ignored"]
 fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     let model = root().join("models/classifier");
     assert!(
@@ -255,8 +254,9 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     let dir = temp_dir().join("retrieve");
     std::fs::create_dir_all(&dir).unwrap();
     // One light can 30 cm ahead of the left hand, the fused evidence policy:
-    // the committed model retrieves it in process in 186 s simulated
-    // (2026-12-15, five pushes at two contacts).
+    // the committed model retrieves it in process in 47 s simulated with
+    // one push (2026-12-22; over DDS in about 48 s of test time, three
+    // runs of three).
     let scene = "tests/missions/scenes/lone_target.toml";
     let mission = mission_file_for(
         &dir,
@@ -272,6 +272,8 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     // The seed of tests/missions/lone_target.toml (with the demo's seed 1
     // the fused pushes never name the can).
     m.insert("seed".into(), toml::Value::Integer(7));
+    // Its own domain: the stale-sensor test of this file runs beside it.
+    m["ros2"].as_table_mut().unwrap()["domain_id"] = toml::Value::Integer(DOMAIN_ID + 1);
     // Over DDS the frames arrive at wall-clock rate, not in lockstep, so
     // the same scene can take other pushes (measured: the first push voted
     // 0.47 over DDS against 0.55 in process, and the can was taken at a
@@ -332,4 +334,5 @@ fn a_short_mission_over_ros2_retrieves_the_target_as_in_process() {
     // confidences and the contact's number need not match.
     let decision = |r: &serde_json::Value| r["identified"]["verification"]["label"].clone();
     assert_eq!(decision(&report), decision(&expected), "{report:#}");
+    std::fs::remove_dir_all(&dir).ok();
 }
