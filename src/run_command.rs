@@ -23,7 +23,7 @@ use handsight_planning::MapSnapshot;
 use handsight_robot::{Hand, Robot};
 use handsight_sim::{GroundTruth, Scene, SimRobot};
 
-use crate::dataset::{HarvestSummary, MissionHarvest, Split};
+use crate::dataset::{MissionHarvest, RecordingSummary, Split};
 use crate::interrupt;
 use crate::mission_file::{ClassifierChoice, LoadedMission};
 use crate::recording::MissionRecording;
@@ -82,7 +82,7 @@ pub struct RunOutput {
     /// The true objects at the end, for the summary figure (simulator only).
     pub truth: Vec<TrueObject>,
     /// What the mission's harvest wrote, if it was harvested.
-    pub harvest: Option<HarvestSummary>,
+    pub harvest: Option<RecordingSummary>,
 }
 
 /// Hooks into the cycle loop: the status line, the interrupt flag and a

@@ -16,7 +16,7 @@ use super::{
     merge, plan_missions, write_figures, CampaignFile, CampaignRun, Journal, JournalHeader,
     MissionPlan, Shard, JOURNAL_FILE,
 };
-use crate::dataset::{HarvestSummary, Split, MIN_TOUCH_FRAMES};
+use crate::dataset::{RecordingSummary, Split, MIN_TOUCH_FRAMES};
 use crate::mission_file::{random_scene, LoadedMission, TargetPresence};
 use crate::run_command::{run_sim, write_outputs, HarvestTarget, RunHooks};
 
@@ -173,7 +173,7 @@ pub fn run_planned(
     plan: MissionPlan,
     summaries: Option<&Path>,
     harvest: Option<Harvest<'_>>,
-) -> (CampaignRun, Option<HarvestSummary>) {
+) -> (CampaignRun, Option<RecordingSummary>) {
     let attempt = || -> anyhow::Result<_> {
         let mut mission = loaded.clone();
         mission.spec.seed = plan.seed;

@@ -33,7 +33,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::recording::{
-    segment_time_ns, RecordingLabels, RecordingSource, RecordingWriter, Segment, SegmentKind,
+    segment_time_ns, RecordingSource, RecordingSummary, RecordingWriter, Segment, SegmentKind,
 };
 use super::scenario::{Category, Configs, Scenario};
 
@@ -44,16 +44,6 @@ const PARKED_Z_M: f64 = 0.45;
 /// Frames with contact a segment needs to count as touching the object
 /// (fewer: the windows would be mostly empty space under an object label).
 pub const MIN_TOUCH_FRAMES: usize = 30;
-
-/// What one recording produced.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct EpisodeSummary {
-    /// Segments written.
-    pub segments: usize,
-    /// Motions dropped because they never touched the object (a sweep that
-    /// missed, a re-push with no free side, a squeeze a hand did not close).
-    pub dropped: usize,
-}
 
 struct Driver<'a> {
     robot: SimRobot,
@@ -327,7 +317,7 @@ pub fn run_episode(
     scenario: &Scenario,
     configs: &Configs,
     path: &Path,
-) -> anyhow::Result<EpisodeSummary> {
+) -> anyhow::Result<RecordingSummary> {
     let mut sim: SimConfig = configs.sim.clone();
     sim.seed = scenario.seed;
     let sweep_z = sweep_z(configs);
@@ -376,18 +366,15 @@ pub fn run_episode(
     } else {
         object_episode(&mut d, scenario)?;
     }
-    let summary = EpisodeSummary {
-        segments: d.segments.len(),
-        dropped: d.dropped,
-    };
-    let labels = RecordingLabels {
-        seed: scenario.seed,
-        split: scenario.split,
-        source: RecordingSource::Generated,
-        segments: std::mem::take(&mut d.segments),
-    };
-    d.writer.finish(&labels)?;
-    Ok(summary)
+    // Motions dropped: they never touched the object (a sweep that missed,
+    // a re-push with no free side, a squeeze a hand did not close).
+    d.writer.finish_segments(
+        scenario.seed,
+        scenario.split,
+        RecordingSource::Generated,
+        d.segments,
+        d.dropped,
+    )
 }
 
 fn sweep_z(configs: &Configs) -> f64 {

@@ -63,7 +63,7 @@ pub fn generate(configs: &Configs, progress: bool) -> anyhow::Result<GenerationS
         ProgressStyle::with_template("{bar:40} {pos}/{len} recordings {elapsed} (eta {eta})")
             .expect("a valid progress template"),
     );
-    let results: Vec<(Split, String, super::episode::EpisodeSummary)> = seeds
+    let results: Vec<(Split, String, super::RecordingSummary)> = seeds
         .par_iter()
         .map(|&(seed, split)| {
             let scenario = Scenario::new(configs, &categories, seed, split)?;

@@ -25,7 +25,7 @@ use handsight_sim::SimRobot;
 
 use super::episode::MIN_TOUCH_FRAMES;
 use super::recording::{
-    segment_time_ns, RecordingLabels, RecordingSource, RecordingWriter, Segment, SegmentKind,
+    segment_time_ns, RecordingSource, RecordingSummary, RecordingWriter, Segment, SegmentKind,
 };
 use super::Split;
 use crate::truth_source::SimTruth;
@@ -39,16 +39,6 @@ struct Kept {
     observation: Observation,
     /// Per hand, the scene indices of the objects it touched.
     touched: PerHand<Vec<usize>>,
-}
-
-/// What one mission's harvest wrote.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
-pub struct HarvestSummary {
-    /// Segments written.
-    pub segments: usize,
-    /// Classifications dropped: no object touched long enough by all their
-    /// hands, or their span older than the horizon.
-    pub dropped: usize,
 }
 
 /// One mission's harvest into one recording.
@@ -193,21 +183,18 @@ impl MissionHarvest {
         Ok(())
     }
 
-    /// Writes the labels and closes the recording.
-    pub fn finish(self) -> anyhow::Result<HarvestSummary> {
-        let summary = HarvestSummary {
-            segments: self.segments.len(),
-            dropped: self.dropped,
-        };
-        let labels = RecordingLabels {
-            seed: self.seed,
-            split: self.split,
-            source: RecordingSource::Mission,
-            segments: self.segments,
-        };
+    /// Writes the labels and closes the recording. Its `dropped` counts
+    /// the classifications no object was touched in long enough by all
+    /// their hands, or whose span began before the horizon.
+    pub fn finish(self) -> anyhow::Result<RecordingSummary> {
         self.writer
-            .finish(&labels)
-            .with_context(|| format!("finishing {}", self.path.display()))?;
-        Ok(summary)
+            .finish_segments(
+                self.seed,
+                self.split,
+                RecordingSource::Mission,
+                self.segments,
+                self.dropped,
+            )
+            .with_context(|| format!("finishing {}", self.path.display()))
     }
 }

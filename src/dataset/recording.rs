@@ -208,6 +208,29 @@ impl RecordingWriter {
         Ok(())
     }
 
+    /// Writes the labels of `segments` and closes the file; `dropped`
+    /// motions were left out.
+    pub fn finish_segments(
+        self,
+        seed: u64,
+        split: Split,
+        source: RecordingSource,
+        segments: Vec<Segment>,
+        dropped: usize,
+    ) -> anyhow::Result<RecordingSummary> {
+        let summary = RecordingSummary {
+            segments: segments.len(),
+            dropped,
+        };
+        self.finish(&RecordingLabels {
+            seed,
+            split,
+            source,
+            segments,
+        })?;
+        Ok(summary)
+    }
+
     /// Writes the labels and closes the file.
     pub fn finish(mut self, labels: &RecordingLabels) -> anyhow::Result<()> {
         let mut entries = BTreeMap::new();
@@ -218,6 +241,16 @@ impl RecordingWriter {
         self.recorder.finish()?;
         Ok(())
     }
+}
+
+/// What one recording holds.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct RecordingSummary {
+    /// Segments written.
+    pub segments: usize,
+    /// Motions (or classifications) left out: they did not touch the
+    /// object long enough to be labelled as it.
+    pub dropped: usize,
 }
 
 /// Start time of a recorded segment frame.
