@@ -12,7 +12,8 @@ use std::time::Instant;
 use anyhow::{bail, Context};
 use clap::{Args, Subcommand};
 use handsight_perception::{
-    train_with_checkpoints, AugmentationConfig, PerceptionConfig, TrainingConfig,
+    train_with_checkpoints, AugmentationConfig, ClassPrior, Example, LearnedClassifier,
+    PerceptionConfig, TrainingConfig,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
@@ -24,6 +25,22 @@ use crate::dataset::{load_split, markdown, report, write_report, ClassifierRepor
 pub enum TrainCommand {
     /// Train the object/weight classifier on a generated data set.
     Classifier(TrainArgs),
+    /// Write into a model the class frequencies of its training windows,
+    /// which the fused evidence rule counts once (a model trained before
+    /// `train classifier` saved them has none). Reads the training split of
+    /// the config's data set; the weights are not touched.
+    Prior(PriorArgs),
+}
+
+/// Arguments of `handsight train prior`.
+#[derive(Args)]
+pub struct PriorArgs {
+    /// The training config the model was trained with (its data set and
+    /// perception config).
+    config: PathBuf,
+    /// The model directory (default: the config's `model_dir`).
+    #[arg(long)]
+    model: Option<PathBuf>,
 }
 
 /// Arguments of `handsight train classifier`.
@@ -78,6 +95,7 @@ impl TrainingFile {
 pub fn run(command: TrainCommand) -> ExitCode {
     let result = match command {
         TrainCommand::Classifier(args) => run_classifier(&args),
+        TrainCommand::Prior(args) => run_prior(&args),
     };
     result.unwrap_or_else(|e| {
         eprintln!("error: {e:#}");
@@ -93,6 +111,42 @@ pub fn object_names() -> Vec<String> {
         .filter_map(|l| l.strip_suffix('"'))
         .map(str::to_string)
         .collect()
+}
+
+/// The training windows' class frequencies, or an error naming the data
+/// set when it has none.
+fn training_prior(examples: &[Example], data_dir: &Path) -> anyhow::Result<ClassPrior> {
+    ClassPrior::of_labels(examples.iter().map(|e| &e.label))
+        .with_context(|| format!("{}: no training windows", data_dir.display()))
+}
+
+fn run_prior(args: &PriorArgs) -> anyhow::Result<ExitCode> {
+    let file = TrainingFile::load(&args.config)?;
+    let perception = PerceptionConfig::load(&file.perception)?;
+    let model_dir = args.model.clone().unwrap_or(file.model_dir.clone());
+    let mut classifier = LearnedClassifier::load(&model_dir)
+        .with_context(|| format!("loading the model {}", model_dir.display()))?;
+    let data = load_split(
+        &file.data_dir,
+        &perception.representation,
+        &perception.windowing,
+        &perception.contact,
+        &[Split::Train],
+    )?;
+    let prior = training_prior(&data.train.examples, &file.data_dir)?;
+    classifier.set_training_prior(prior);
+    classifier
+        .save_architecture(&model_dir)
+        .with_context(|| format!("saving the model to {}", model_dir.display()))?;
+    println!(
+        "training prior of {} windows ({} recordings) written to {}",
+        data.train.examples.len(),
+        data.train.recordings,
+        model_dir
+            .join(handsight_perception::ARCHITECTURE_FILE)
+            .display()
+    );
+    Ok(ExitCode::SUCCESS)
 }
 
 fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
@@ -138,6 +192,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
     let mut checkpoint_error = None;
     let train_started = Instant::now();
     let train_windows = data.train.examples.len();
+    let prior = training_prior(&data.train.examples, &file.data_dir)?;
     let outcome = train_with_checkpoints(
         &perception.learned,
         &file.augmentation,
@@ -179,6 +234,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
     let train_s = train_started.elapsed().as_secs_f64();
     let mut classifier = outcome.classifier;
     classifier.set_representation(perception.representation.clone());
+    classifier.set_training_prior(prior);
     classifier
         .save(&file.model_dir)
         .with_context(|| format!("saving the model to {}", file.model_dir.display()))?;

@@ -154,6 +154,34 @@ fn a_candidate_whose_verification_never_classified_it_stays_undecided_for_a_seco
 }
 
 #[test]
+fn a_verification_names_the_target_only_at_tau_cls_and_else_leaves_it_undecided() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let can = class_of("tomato_soup_can");
+    let id = contact(
+        &mut w,
+        0.20,
+        -0.15,
+        vec![push(can, WeightClass::Light, 0.95)],
+    );
+    w.contact_mut(id).unwrap().taken_as_target = true;
+    w.contact_mut(id).unwrap().verification_attempts = 1;
+    assert!(!w.verification_names_target(id, 0.9), "not verified yet");
+    // The squeeze names the can, but at 0.6 (the spec's policy is the
+    // paper's: the squeeze's own vote).
+    w.contact_mut(id).unwrap().verification = Some(push(can, WeightClass::Light, 0.6));
+    assert!(!w.verification_names_target(id, 0.9));
+    assert!(w.verification_names_target(id, 0.6));
+    assert!(
+        w.is_unfinished(id),
+        "an unconfident target: verified again later"
+    );
+    // The right object but the wrong weight is not the target at any confidence.
+    w.contact_mut(id).unwrap().verification = Some(push(can, WeightClass::Heavy, 0.99));
+    assert!(!w.verification_names_target(id, 0.5));
+}
+
+#[test]
 fn centre_estimates_stay_on_the_table() {
     let m = mission();
     let mut w = m.world().lock();
@@ -194,7 +222,14 @@ fn the_target_probability_ranks_a_misread_target_above_a_plain_non_target() {
         p.object[target.object] = 0.3;
     }
     let doubt = contact(&mut w, 0.20, 0.15, vec![misread]);
-    let p_plain = w.contact(plain).unwrap().target_probability(&target);
-    let p_doubt = w.contact(doubt).unwrap().target_probability(&target);
+    let fusion = w.spec.perception.fusion.clone();
+    let p_plain = w
+        .contact(plain)
+        .unwrap()
+        .target_probability(&target, &fusion);
+    let p_doubt = w
+        .contact(doubt)
+        .unwrap()
+        .target_probability(&target, &fusion);
     assert!(p_doubt > 10.0 * p_plain, "{p_doubt} vs {p_plain}");
 }

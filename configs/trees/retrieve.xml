@@ -13,7 +13,8 @@
   - A confident target ends the Parallel: the other arm is halted (it stops
     exploring), then both hands verify it; if still the target: force
     allocation, admittance grasp with the weight-informed grip force, lift
-    10 cm, hold 2 s: retrieved.
+    10 cm, hold 2 s: retrieved. Verification names the target only at an
+    object confidence of tau_cls or more, as a push must.
   - If verification rejects it, it is marked and both arms resume (the
     outer retry starts a new attempt). If verification ended before
     classifying it (no feasible grasp, a hand touched something on the
@@ -153,6 +154,7 @@
     </Condition>
     <Action ID="VerifyBimanual">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+      <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
     </Action>
     <Action ID="WatchSearch">
     </Action>

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::bad_config;
 use crate::posterior::check_distribution;
-use crate::{ArgMax, PerceptionError, Posterior, Vote, OBJECT_CLASSES, WEIGHT_CLASSES};
+use crate::{ArgMax, Label, PerceptionError, Posterior, Vote, OBJECT_CLASSES, WEIGHT_CLASSES};
 
 /// Which rule combines several pushes.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -39,10 +39,11 @@ pub struct FusionConfig {
     /// `(0, 0.01]`.
     pub probability_floor: f64,
     /// Object class prior the classifier was trained under; empty means
-    /// uniform (the balanced training set).
+    /// the learned model's saved training prior (its `classifier.json`,
+    /// [`FusionConfig::adopt_training_prior`]) or, without one, uniform.
     #[serde(default)]
     pub object_prior: Vec<f64>,
-    /// Weight class prior; empty means uniform.
+    /// Weight class prior; empty as for `object_prior`.
     #[serde(default)]
     pub weight_prior: Vec<f64>,
 }
@@ -59,6 +60,18 @@ impl Default for FusionConfig {
 }
 
 impl FusionConfig {
+    /// Takes `prior` as the classes' training prior for each head whose
+    /// configured prior is empty (a configured prior is kept: it was
+    /// written on purpose).
+    pub fn adopt_training_prior(&mut self, prior: &ClassPrior) {
+        if self.object_prior.is_empty() {
+            self.object_prior = prior.object.clone();
+        }
+        if self.weight_prior.is_empty() {
+            self.weight_prior = prior.weight.clone();
+        }
+    }
+
     /// Checks the floor and that each prior is empty or a distribution of the
     /// right length.
     pub fn validate(&self) -> Result<(), PerceptionError> {
@@ -89,6 +102,56 @@ impl FusionConfig {
             }
         }
         Ok(())
+    }
+}
+
+/// The class frequencies a classifier was trained under: its posteriors
+/// carry them, `p(c | x) ~ pi(c) p(x | c)`, so the fused rule must count
+/// them once and not once per push ([`fuse`]). Saved with a learned model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ClassPrior {
+    /// Share of the training windows of each object class (34).
+    pub object: Vec<f64>,
+    /// Share of each weight class (4).
+    pub weight: Vec<f64>,
+}
+
+impl ClassPrior {
+    /// The frequencies of `labels` (one per training window), each class
+    /// counted once more than it occurs (add-one smoothing: a class the
+    /// training set lacks keeps a prior above zero). `None` for no labels.
+    pub fn of_labels<'a>(labels: impl IntoIterator<Item = &'a Label>) -> Option<Self> {
+        let mut object = vec![1.0; OBJECT_CLASSES];
+        let mut weight = vec![1.0; WEIGHT_CLASSES];
+        let mut n = 0usize;
+        for l in labels {
+            object[l.object] += 1.0;
+            weight[l.weight.index()] += 1.0;
+            n += 1;
+        }
+        if n == 0 {
+            return None;
+        }
+        let normalise = |v: &mut Vec<f64>| {
+            let sum: f64 = v.iter().sum();
+            v.iter_mut().for_each(|x| *x /= sum);
+        };
+        normalise(&mut object);
+        normalise(&mut weight);
+        Some(Self { object, weight })
+    }
+
+    /// Checks both heads' lengths and that each is a distribution with
+    /// every entry above zero; `what` names the field in errors.
+    pub fn validate(&self, what: &str) -> Result<(), PerceptionError> {
+        FusionConfig {
+            object_prior: self.object.clone(),
+            weight_prior: self.weight.clone(),
+            ..FusionConfig::default()
+        }
+        .validate()
+        .map_err(|e| bad_config(what, "a prior", &e.to_string()))
     }
 }
 
@@ -246,6 +309,68 @@ mod tests {
         );
         assert!(f.object.confidence > 0.98);
         assert!(fuse(&[], &FusionConfig::default()).unwrap().is_none());
+    }
+
+    #[test]
+    fn the_training_prior_is_the_smoothed_label_frequencies() {
+        use crate::WeightClass;
+        let can = Label::new(3, WeightClass::Light).unwrap();
+        let mug = Label::new(5, WeightClass::Heavy).unwrap();
+        let prior = ClassPrior::of_labels(&[can, can, can, mug]).unwrap();
+        // 34 + 4 object counts: class 3 has 1 + 3, class 5 has 1 + 1.
+        assert!((prior.object[3] - 4.0 / 38.0).abs() < 1e-12);
+        assert!((prior.object[5] - 2.0 / 38.0).abs() < 1e-12);
+        assert!((prior.object[0] - 1.0 / 38.0).abs() < 1e-12);
+        // 4 + 4 weight counts: light 1 + 3, heavy 1 + 1, none 1.
+        assert!((prior.weight[WeightClass::Light.index()] - 4.0 / 8.0).abs() < 1e-12);
+        assert!((prior.weight[WeightClass::Heavy.index()] - 2.0 / 8.0).abs() < 1e-12);
+        prior.validate("training_prior").unwrap();
+        assert!(ClassPrior::of_labels(&[]).is_none());
+        let short = ClassPrior {
+            object: vec![1.0],
+            weight: prior.weight.clone(),
+        };
+        assert!(short
+            .validate("training_prior")
+            .unwrap_err()
+            .to_string()
+            .contains("training_prior"));
+        // A configured prior wins over the model's; an empty one adopts it.
+        let mut config = FusionConfig {
+            weight_prior: vec![0.25; WEIGHT_CLASSES],
+            ..FusionConfig::default()
+        };
+        config.adopt_training_prior(&prior);
+        assert_eq!(config.object_prior, prior.object);
+        assert_eq!(config.weight_prior, vec![0.25; WEIGHT_CLASSES]);
+    }
+
+    #[test]
+    fn a_prior_the_pushes_share_is_not_multiplied_by_their_number() {
+        // The can is 30 % of the training windows, the other 33 classes
+        // share the rest. Six pushes each give the can and the mug 0.3:
+        // the can's 0.3 is no more than its prior share, the mug's is 14
+        // times its. Assuming a uniform prior (the prior counted once per
+        // push) the two stay level; with the training prior counted once
+        // the mug wins.
+        let mut prior = vec![0.7 / 33.0; OBJECT_CLASSES];
+        prior[3] = 0.3;
+        let mut p = [0.4 / 32.0; OBJECT_CLASSES];
+        p[3] = 0.3;
+        p[5] = 0.3;
+        let push = Posterior::new(p, [0.25; WEIGHT_CLASSES]).unwrap();
+        let pushes = vec![push; 6];
+        let uniform = fuse(&pushes, &FusionConfig::default()).unwrap().unwrap();
+        assert!((uniform.posterior.object[3] - uniform.posterior.object[5]).abs() < 1e-12);
+        let config = FusionConfig {
+            object_prior: prior.clone(),
+            ..FusionConfig::default()
+        };
+        let f = fuse(&pushes, &config).unwrap().unwrap();
+        assert_eq!(f.object.class, 5);
+        // Odds mug : can = (pi_mug / pi_can)^(1 - n) = (pi_can / pi_mug)^5.
+        let odds = f.posterior.object[5] / f.posterior.object[3];
+        assert!((odds - (prior[3] / prior[5]).powi(5)).abs() / odds < 1e-9);
     }
 
     #[test]

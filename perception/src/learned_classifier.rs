@@ -10,7 +10,7 @@ use candle_nn::VarMap;
 use serde::{Deserialize, Serialize};
 
 use crate::{
-    seeded_init, Batch, DualHeadNetwork, LearnedConfig, Logits, NormalisationStats,
+    seeded_init, Batch, ClassPrior, DualHeadNetwork, LearnedConfig, Logits, NormalisationStats,
     ObjectClassifier, PerceptionError, Posterior, RepresentationConfig, Window,
 };
 
@@ -35,6 +35,10 @@ struct ArchitectureFile {
     /// it was recorded was trained on world-frame points).
     #[serde(default = "legacy_representation")]
     representation: RepresentationConfig,
+    /// The training windows' class frequencies (a file written before
+    /// they were recorded has none: the fused rule then assumes uniform).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    training_prior: Option<ClassPrior>,
 }
 
 /// The paper's dual-head classifier, ready to classify windows.
@@ -44,6 +48,7 @@ pub struct LearnedClassifier {
     network: DualHeadNetwork,
     stats: NormalisationStats,
     representation: RepresentationConfig,
+    training_prior: Option<ClassPrior>,
     device: Device,
 }
 
@@ -73,6 +78,7 @@ impl LearnedClassifier {
             network,
             stats,
             representation: RepresentationConfig::default(),
+            training_prior: None,
             device,
         })
     }
@@ -96,6 +102,16 @@ impl LearnedClassifier {
     /// Records the representation the classifier is trained on.
     pub fn set_representation(&mut self, representation: RepresentationConfig) {
         self.representation = representation;
+    }
+
+    /// The class frequencies of the windows it was trained on, if saved.
+    pub fn training_prior(&self) -> Option<&ClassPrior> {
+        self.training_prior.as_ref()
+    }
+
+    /// Records the class frequencies of its training windows.
+    pub fn set_training_prior(&mut self, prior: ClassPrior) {
+        self.training_prior = Some(prior);
     }
 
     /// Checks that windows built with `used` are what the model was trained
@@ -152,10 +168,19 @@ impl LearnedClassifier {
         })?;
         let weights = dir.join(WEIGHTS_FILE);
         self.varmap.save(&weights)?;
+        self.save_architecture(dir)?;
+        self.stats.save(&dir.join(NORMALISATION_FILE))
+    }
+
+    /// Writes the architecture file alone (the architecture, the
+    /// representation and the training prior) into the existing model
+    /// directory `dir`, leaving the weights and statistics as they are.
+    pub fn save_architecture(&self, dir: &Path) -> Result<(), PerceptionError> {
         let arch = ArchitectureFile {
             format: MODEL_FORMAT.into(),
             architecture: self.config.clone(),
             representation: self.representation.clone(),
+            training_prior: self.training_prior.clone(),
         };
         let arch_path = dir.join(ARCHITECTURE_FILE);
         let text = serde_json::to_string_pretty(&arch).map_err(|e| PerceptionError::BadFile {
@@ -165,8 +190,7 @@ impl LearnedClassifier {
         std::fs::write(&arch_path, text).map_err(|source| PerceptionError::Io {
             path: arch_path.display().to_string(),
             source,
-        })?;
-        self.stats.save(&dir.join(NORMALISATION_FILE))
+        })
     }
 
     /// Loads a classifier saved by [`save`](Self::save). A missing file is an
@@ -197,8 +221,17 @@ impl LearnedClassifier {
                 path: arch_path.display().to_string(),
                 reason: format!("representation: {e}"),
             })?;
+        if let Some(prior) = &arch.training_prior {
+            prior
+                .validate("training_prior")
+                .map_err(|e| PerceptionError::BadFile {
+                    path: arch_path.display().to_string(),
+                    reason: e.to_string(),
+                })?;
+        }
         let mut classifier = Self::new(arch.architecture, stats, 0)?;
         classifier.representation = arch.representation;
+        classifier.training_prior = arch.training_prior;
         classifier.load_weights(&dir.join(WEIGHTS_FILE))?;
         Ok(classifier)
     }

@@ -42,7 +42,7 @@ pub use contact::{contact_normal, detect_contacts, ContactSet, ObjectCentreEstim
 pub use dual_head_network::{DualHeadNetwork, Logits};
 pub use error::PerceptionError;
 pub use frame_features::frame_features;
-pub use fusion::{fuse, max_confidence, FusedEstimate, FusionConfig, FusionRule};
+pub use fusion::{fuse, max_confidence, ClassPrior, FusedEstimate, FusionConfig, FusionRule};
 pub use learned_classifier::{
     LearnedClassifier, WindowLogits, ARCHITECTURE_FILE, MODEL_FORMAT, NORMALISATION_FILE,
     WEIGHTS_FILE,

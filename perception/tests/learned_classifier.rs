@@ -5,9 +5,10 @@
 use std::path::PathBuf;
 
 use handsight_perception::{
-    evaluate, train, AugmentationConfig, Availability, Example, FrameFeatures, Label,
+    evaluate, train, AugmentationConfig, Availability, ClassPrior, Example, FrameFeatures, Label,
     LearnedClassifier, LearnedConfig, NormalisationStats, ObjectClassifier, PerceptionError,
-    TrainingConfig, WeightClass, Window, CELLS, NORMALISATION_FILE, WEIGHTS_FILE,
+    TrainingConfig, WeightClass, Window, ARCHITECTURE_FILE, CELLS, NORMALISATION_FILE,
+    WEIGHTS_FILE,
 };
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -156,6 +157,36 @@ fn save_and_load_give_bit_identical_logits() {
     // A different seed gives different weights (the test can fail).
     let other = LearnedClassifier::new(tiny(), loaded.stats().clone(), 12).unwrap();
     assert_ne!(bits(&other.logits(&w).unwrap()), bits(&a));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn the_training_prior_is_saved_with_the_model_and_a_bad_one_is_refused() {
+    let set = data(6, 6);
+    let stats = NormalisationStats::fit(set.iter().map(|e| &e.window)).unwrap();
+    let mut model = LearnedClassifier::new(tiny(), stats, 2).unwrap();
+    let dir = scratch("prior");
+    model.save(&dir).unwrap();
+    assert!(LearnedClassifier::load(&dir)
+        .unwrap()
+        .training_prior()
+        .is_none());
+    let prior = ClassPrior::of_labels(set.iter().map(|e| &e.label)).unwrap();
+    model.set_training_prior(prior.clone());
+    model.save_architecture(&dir).unwrap();
+    let loaded = LearnedClassifier::load(&dir).unwrap();
+    assert_eq!(loaded.training_prior(), Some(&prior));
+    // A hand-edited prior that is not a distribution names the file.
+    let path = dir.join(ARCHITECTURE_FILE);
+    let mut json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    json["training_prior"]["weight"] = serde_json::json!([0.5, 0.5, 0.5, 0.5]);
+    std::fs::write(&path, json.to_string()).unwrap();
+    let e = LearnedClassifier::load(&dir).unwrap_err().to_string();
+    assert!(
+        e.contains(ARCHITECTURE_FILE) && e.contains("training_prior"),
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -48,6 +48,7 @@ pub use push::{
 pub use ray_traversal::traverse_segment;
 pub use repush::{
     distance_outside_xy_m, pushes_further_out, RepushOutcome, RepushPlan, RepushPlanner,
+    SideRejections,
 };
 pub use search::{ArmSearch, BimanualSearch, BimanualStatus, SearchStatus};
 pub use tactile_frame::{HandSweep, ProximityRay, TactileFrame};

@@ -43,8 +43,37 @@ pub enum RepushOutcome {
     Planned(RepushPlan),
     /// `max_repushes` re-pushes have been planned already.
     LimitReached,
-    /// Every remaining side is used, blocked or outside the allowed area.
-    NoFreeSide,
+    /// Every remaining side is used, blocked or outside the allowed area;
+    /// how many sides fell to each reason.
+    NoFreeSide(SideRejections),
+}
+
+/// Why the sides round an object were not taken, one count per side (a
+/// side is counted under the first reason that rules it out, in this
+/// order).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct SideRejections {
+    /// Within half the re-push angle of a side pushed already.
+    pub used: u32,
+    /// Its push would move the object's centre out of its area.
+    pub object_out: u32,
+    /// Its back-off, arc or push leaves the allowed area (the arm's
+    /// region), both ways round.
+    pub outside_allowed: u32,
+    /// Inside, but the hand would touch a collision region both ways
+    /// round.
+    pub collides: u32,
+}
+
+impl std::fmt::Display for SideRejections {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "sides used {}, pushing the object out {}, leaving the arm's region {}, \
+             blocked by a marked region {}",
+            self.used, self.object_out, self.outside_allowed, self.collides
+        )
+    }
 }
 
 /// Plans re-pushes around one object, remembering the sides used.
@@ -151,8 +180,9 @@ impl RepushPlanner {
         if self.repushes >= self.cfg.max_repushes {
             return Ok(RepushOutcome::LimitReached);
         }
-        let Some(found) = self.clear_side(hand_m, centre_m, regions, allowed_xy_m, r_now) else {
-            return Ok(RepushOutcome::NoFreeSide);
+        let found = match self.clear_side(hand_m, centre_m, regions, allowed_xy_m, r_now) {
+            Ok(found) => found,
+            Err(why) => return Ok(RepushOutcome::NoFreeSide(why)),
         };
         self.repushes += 1;
         Ok(RepushOutcome::Planned(self.take(found)))
@@ -170,8 +200,9 @@ impl RepushPlanner {
         allowed_xy_m: Option<[[f64; 2]; 2]>,
     ) -> Result<RepushOutcome, PlanningError> {
         let r_now = self.hand_radius_m(hand_m, centre_m, regions, "first push")?;
-        let Some(found) = self.clear_side(hand_m, centre_m, regions, allowed_xy_m, r_now) else {
-            return Ok(RepushOutcome::NoFreeSide);
+        let found = match self.clear_side(hand_m, centre_m, regions, allowed_xy_m, r_now) {
+            Ok(found) => found,
+            Err(why) => return Ok(RepushOutcome::NoFreeSide(why)),
         };
         self.first_side_rad = found.side_rad;
         Ok(RepushOutcome::Planned(self.take(found)))
@@ -232,7 +263,7 @@ impl RepushPlanner {
     /// The first side, in the order `+a, -a, +2a, ...` from the first
     /// push's, not within `a / 2` of a used one, whose back-off, arc and
     /// push are clear and inside `allowed_xy_m`, and whose push keeps the
-    /// object's centre in its area.
+    /// object's centre in its area; or why none is.
     fn clear_side(
         &self,
         hand_m: &Point3<f64>,
@@ -240,7 +271,7 @@ impl RepushPlanner {
         regions: &[CollisionRegion],
         allowed_xy_m: Option<[[f64; 2]; 2]>,
         r_now: f64,
-    ) -> Option<Side> {
+    ) -> Result<Side, SideRejections> {
         let offset = Vector3::new(hand_m.x - centre_m.x, hand_m.y - centre_m.y, 0.0);
         let a = self.cfg.repush_angle_rad;
         let here = offset.y.atan2(offset.x);
@@ -250,13 +281,22 @@ impl RepushPlanner {
         let in_box = |area: Option<[[f64; 2]; 2]>, p: &Point3<f64>| {
             area.is_none_or(|[lo, hi]| p.x >= lo[0] && p.x <= hi[0] && p.y >= lo[1] && p.y <= hi[1])
         };
+        let mut why = SideRejections::default();
+        let mut tried: Vec<f64> = Vec::new();
         for turn in candidates {
             let side = self.first_side_rad + turn;
+            // Half a turn either way is one side (both ways round are tried
+            // for each side below).
+            if tried.iter().any(|&t| angle_between(t, side) < 1e-9) {
+                continue;
+            }
+            tried.push(side);
             if self
                 .sides_used_rad
                 .iter()
                 .any(|&u| angle_between(u, side) < a / 2.0 - 1e-9)
             {
+                why.used += 1;
                 continue;
             }
             let normal = Vector3::new(side.cos(), side.sin(), 0.0);
@@ -265,32 +305,39 @@ impl RepushPlanner {
                 .object_area_xy_m
                 .is_some_and(|area| pushes_further_out(centre_m, &object_after, area))
             {
+                why.object_out += 1;
                 continue;
             }
             // The shorter way round first, then the longer.
+            let mut inside_once = false;
             let clear = [false, true].into_iter().find_map(|longer| {
                 let path = self.reposition(hand_m, centre_m, here, side, radius, longer);
                 let start = *path.last().unwrap_or(hand_m);
                 let end = start - normal * (self.cfg.repush_standoff_m + self.cfg.push_distance_m);
                 let mut all = path.clone();
                 all.push(end);
-                let ok = all.iter().all(|p| in_box(allowed_xy_m, p))
-                    && self
-                        .hand
-                        .first_path_collision(&self.rotation, &all, regions)
-                        .is_none();
-                ok.then_some(Side {
+                if !all.iter().all(|p| in_box(allowed_xy_m, p)) {
+                    return None;
+                }
+                inside_once = true;
+                let free = self
+                    .hand
+                    .first_path_collision(&self.rotation, &all, regions)
+                    .is_none();
+                free.then_some(Side {
                     side_rad: side,
                     path,
                     start,
                     end,
                 })
             });
-            if clear.is_some() {
-                return clear;
+            match clear {
+                Some(found) => return Ok(found),
+                None if inside_once => why.collides += 1,
+                None => why.outside_allowed += 1,
             }
         }
-        None
+        Err(why)
     }
 
     /// Back off radially to `radius`, then round the circle from `here` to

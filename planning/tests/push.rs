@@ -4,6 +4,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use handsight_planning::{
     plan_push, CollisionRegion, HandShape, NormalSource, PushConfig, RepushOutcome, RepushPlanner,
+    SideRejections,
 };
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
@@ -191,9 +192,13 @@ fn no_free_side_when_every_side_is_blocked_or_outside_the_area() {
     let centre = Point3::new(0.6, 0.0, 0.085);
     // Only a strip narrower than the circle round the object is allowed.
     let area = Some([[0.4, -0.02], [0.7, 0.02]]);
+    // The three sides (+90, -90, 180 degrees from the first) all leave it.
     assert_eq!(
         planner.next(&first.end_m, &centre, &[], area).unwrap(),
-        RepushOutcome::NoFreeSide
+        RepushOutcome::NoFreeSide(SideRejections {
+            outside_allowed: 3,
+            ..SideRejections::default()
+        })
     );
 }
 

@@ -138,36 +138,33 @@ impl ContactState {
     }
 
     /// The probability the single-hand pushes (and the verification, if it
-    /// ran) give `target` (object and weight): the product of every push's
-    /// voted posterior and the verification's, normalised over the
-    /// classes, object times weight. 0 before the first push.
-    pub fn target_probability(&self, target: &Label) -> f64 {
-        let records: Vec<&PushRecord> =
-            self.pushes.iter().chain(self.verification.iter()).collect();
-        if records.is_empty() {
-            return 0.0;
-        }
-        let product = |pick: &dyn Fn(&Posterior) -> Vec<f64>| -> Vec<f64> {
-            let mut acc: Option<Vec<f64>> = None;
-            for r in &records {
-                let p = pick(&belief_posterior(r));
-                acc = Some(match acc {
-                    None => p,
-                    Some(a) => a.iter().zip(&p).map(|(x, y)| x * y.max(1e-6)).collect(),
-                });
-                if let Some(a) = acc.as_mut() {
-                    let sum: f64 = a.iter().sum();
-                    if sum > 0.0 {
-                        a.iter_mut().for_each(|v| *v /= sum);
-                    }
-                }
+    /// ran) give `target` (object and weight): their posteriors (each its
+    /// windows' mean) fused as [`ContactState::belief`]'s `fused` rule
+    /// does, whatever the mission's policy, object times weight. 0 before
+    /// the first push, or if `fusion` is invalid (the mission checked it).
+    pub fn target_probability(&self, target: &Label, fusion: &FusionConfig) -> f64 {
+        let posteriors: Vec<Posterior> = self
+            .pushes
+            .iter()
+            .chain(self.verification.iter())
+            .filter(|r| !r.posteriors.is_empty())
+            .map(belief_posterior)
+            .collect();
+        match fuse(&posteriors, fusion) {
+            Ok(Some(f)) => {
+                f.posterior
+                    .object
+                    .get(target.object)
+                    .copied()
+                    .unwrap_or(0.0)
+                    * f.posterior
+                        .weight
+                        .get(target.weight.index())
+                        .copied()
+                        .unwrap_or(0.0)
             }
-            acc.unwrap_or_default()
-        };
-        let object = product(&|p: &Posterior| p.object.to_vec());
-        let weight = product(&|p: &Posterior| p.weight.to_vec());
-        object.get(target.object).copied().unwrap_or(0.0)
-            * weight.get(target.weight.index()).copied().unwrap_or(0.0)
+            _ => 0.0,
+        }
     }
 
     /// Adds contact points, keeping at most [`MAX_CONTACT_POINTS`].

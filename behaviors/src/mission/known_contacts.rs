@@ -79,6 +79,20 @@ impl MissionWorld {
         }
     }
 
+    /// Whether contact `id`'s verification names the target: its verified
+    /// belief under the mission's policy ([`ContactState::verified_belief`])
+    /// is the target's object and weight class with an object confidence
+    /// of at least `threshold`. False before a verification.
+    pub fn verification_names_target(&self, id: u32, threshold: f64) -> bool {
+        self.contact(id)
+            .and_then(|c| {
+                c.verified_belief(self.spec.evidence_policy, &self.spec.perception.fusion)
+                    .ok()
+                    .flatten()
+            })
+            .is_some_and(|b| b.label == self.spec.target && b.object_confidence >= threshold)
+    }
+
     /// Whether contact `id` is still undecided: a candidate whose
     /// verification never classified it, or named the target before the
     /// grasp failed (at most `runtime.max_verification_attempts` tries); or,

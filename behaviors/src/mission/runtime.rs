@@ -64,11 +64,18 @@ fn empty_cloud() -> TactilePointCloud {
 impl<R: Robot> Mission<R> {
     /// Loads the tree (`spec.tree_path`) with the task nodes registered,
     /// checks it, builds the map, the searches and the shared world.
+    /// A learned model's saved training prior becomes the fused rule's
+    /// prior where `spec.perception.fusion` configures none.
     pub fn new(
-        spec: MissionSpec,
+        mut spec: MissionSpec,
         mut robot: R,
         classifier: MissionClassifier<R>,
     ) -> Result<Self, MissionError> {
+        if let MissionClassifier::Learned { classifier, .. } = &classifier {
+            if let Some(prior) = classifier.training_prior() {
+                spec.perception.fusion.adopt_training_prior(prior);
+            }
+        }
         spec.limits.validate().map_err(config_error)?;
         spec.runtime.validate().map_err(config_error)?;
         let skills = &spec.runtime.skills;

@@ -44,13 +44,14 @@ impl SyncAction for PickRevisit {
         let mut w = need(&self.handle, "PickRevisit")?.lock();
         let rt = w.spec.runtime.clone();
         let target = w.spec.target;
+        let fusion = w.spec.perception.fusion.clone();
         let done = w.contacts.iter().filter(|c| c.revisited).count();
         if done >= rt.max_revisits as usize {
             return Ok(false);
         }
         let mut best: Option<(f64, u32)> = None;
         for c in w.contacts.iter().filter(|c| !c.revisited) {
-            let p = c.target_probability(&target);
+            let p = c.target_probability(&target, &fusion);
             if p >= rt.min_revisit_probability && best.is_none_or(|(b, _)| p > b) {
                 best = Some((p, c.id));
             }

@@ -143,7 +143,7 @@ impl StatefulAction for PushClassify {
                 let allowed = Some([region.min_xy_m, region.max_xy_m]);
                 planner.first_from_another_side(&here, &centre, &regions, allowed)
             }
-            None => Ok(RepushOutcome::NoFreeSide),
+            None => Ok(RepushOutcome::NoFreeSide(Default::default())),
         };
         let Ok(RepushOutcome::Planned(side)) = other else {
             w.note(format!(

@@ -107,6 +107,7 @@ impl StatefulAction for Repush {
             Ok(RepushOutcome::Planned(plan)) => plan,
             other => {
                 let why = match other {
+                    Ok(RepushOutcome::NoFreeSide(sides)) => format!("no free side: {sides}"),
                     Ok(o) => format!("{o:?}"),
                     Err(e) => e.to_string(),
                 };

@@ -13,7 +13,7 @@ use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
-use super::task_context::{contact_port, need, read_contact};
+use super::task_context::{contact_port, need, read_contact, threshold_port};
 
 /// Contact points the grasp is planned from: the last push's final ones.
 pub const GRASP_CLOUD_POINTS: usize = 300;
@@ -60,17 +60,21 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 ///
 /// - SUCCESS: verification names the target (object and weight class;
 ///   under the `fused` evidence policy the squeeze's windows are fused with
-///   the pushes', `ContactState::verified_belief`);
+///   the pushes', `ContactState::verified_belief`) with an object
+///   confidence of at least `threshold` (tau_cls, as a push must reach:
+///   an object is lifted only on confident evidence);
 ///   the hands keep squeezing at the threshold force (grip held) for the
 ///   grasp that follows.
-/// - FAILURE: verification names something else, no feasible grasp, or
-///   the squeeze failed (timeout, no contact); the grip is released to a
-///   stop: both hands hold still where they are.
+/// - FAILURE: verification names something else, or the target below
+///   `threshold` (the contact then stays undecided, `IsUndecided`), no
+///   feasible grasp, or the squeeze failed (timeout, no contact); the grip
+///   is released to a stop: both hands hold still where they are.
 /// - RUNNING: approaching, closing or recording.
 /// - halted: both hands stop where they are (grip neither tightened nor
 ///   opened).
 ///
-/// Ports: `contact` (int).
+/// Ports: `contact` (int), `threshold` (double, default
+/// `{confidence_threshold}`).
 ///
 /// ```xml
 /// <VerifyBimanual contact="{candidate}"/>
@@ -82,7 +86,7 @@ pub struct VerifyBimanual {
 
 /// Its ports.
 pub fn ports() -> Vec<PortSpec> {
-    vec![contact_port()]
+    vec![contact_port(), threshold_port()]
 }
 
 impl StatefulAction for VerifyBimanual {
@@ -177,6 +181,7 @@ impl StatefulAction for VerifyBimanual {
 
     fn on_running(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
         let id = read_contact(ctx)?;
+        let threshold: f64 = ctx.input("threshold")?;
         let mut w = need(&self.handle, "VerifyBimanual")?.lock();
         let outcome = match &w.bimanual {
             Some(t) => t.outcome.clone(),
@@ -189,12 +194,7 @@ impl StatefulAction for VerifyBimanual {
                 Ok(NodeStatus::Failure)
             }
             Some(Ok(())) => {
-                let target = w.spec.target;
-                let (policy, fusion) = (w.spec.evidence_policy, w.spec.perception.fusion.clone());
-                let verified = w
-                    .contact(id)
-                    .and_then(|c| c.verified_belief(policy, &fusion).ok().flatten())
-                    .is_some_and(|b| b.label == target);
+                let verified = w.verification_names_target(id, threshold);
                 if !verified {
                     w.bimanual = None;
                 }
