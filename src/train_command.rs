@@ -234,6 +234,14 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
     let train_s = train_started.elapsed().as_secs_f64();
     let mut classifier = outcome.classifier;
     classifier.set_representation(perception.representation.clone());
+    let names = object_names();
+    let top_class = prior
+        .object
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(i, &p)| (names.get(i).cloned().unwrap_or_else(|| i.to_string()), p))
+        .unwrap_or_default();
     classifier.set_training_prior(prior);
     classifier
         .save(&file.model_dir)
@@ -245,7 +253,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
         &data.test
     };
     let rep = report(&classifier, &test.examples, &test.origins, &file.ablation)?;
-    write_report(&file.model_dir, &rep, &object_names())?;
+    write_report(&file.model_dir, &rep, &names)?;
     let history = file.model_dir.join("training_history.json");
     std::fs::write(&history, serde_json::to_string_pretty(&outcome.epochs)?)
         .with_context(|| format!("writing {}", history.display()))?;
@@ -272,6 +280,7 @@ fn run_classifier(args: &TrainArgs) -> anyhow::Result<ExitCode> {
         ],
         train_s,
         load_s,
+        top_class,
     });
     let card_path = file.model_dir.join("MODEL_CARD.md");
     std::fs::write(&card_path, card).with_context(|| format!("writing {}", card_path.display()))?;
@@ -297,6 +306,8 @@ struct CardFacts<'a> {
     mission_recordings: [usize; 3],
     train_s: f64,
     load_s: f64,
+    /// The most frequent object class of the training windows, its share.
+    top_class: (String, f64),
 }
 
 fn model_card(f: &CardFacts<'_>) -> String {
@@ -314,7 +325,10 @@ fn model_card(f: &CardFacts<'_>) -> String {
          seed: {r0} training, {r1} validation and {r2} test recordings; \
          {w0} / {w1} / {w2} windows (T = 100, S = 40). The test \
          recordings' seeds were never used in training or early \
-         stopping.\n\n\
+         stopping. The training windows' class frequencies are saved in \
+         `classifier.json` (`training_prior`; the most frequent object \
+         class {top_class} at {top_share:.1} %, uniform would be \
+         {uniform:.1} %): the missions' `fused` rule counts them once.\n\n\
          ## Training\n\n\
          Architecture: `[learned]` of `{perception}`. Seed {seed}; AdamW lr \
          {lr}{schedule}, weight decay {wd}, batch {batch}, at most {max_epochs} epochs, \
@@ -327,6 +341,9 @@ fn model_card(f: &CardFacts<'_>) -> String {
          `training_history.json`.\n",
         config = f.config.display(),
         date = utc_now(),
+        top_class = f.top_class.0,
+        top_share = 100.0 * f.top_class.1,
+        uniform = 100.0 / handsight_perception::OBJECT_CLASSES as f64,
         data = f.file.data_dir.display(),
         r0 = f.recordings[0],
         r1 = f.recordings[1],

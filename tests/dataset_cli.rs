@@ -125,6 +125,31 @@ fn generate_train_and_eval_a_tiny_data_set() {
     .unwrap();
     assert_eq!(history.as_array().unwrap().len(), 2);
 
+    // The training windows' class prior is saved with the model, and
+    // `train prior` writes the same one into a model that lacks it.
+    let arch_path = model.join("classifier.json");
+    let read_arch = || -> serde_json::Value {
+        serde_json::from_str(&std::fs::read_to_string(&arch_path).unwrap()).unwrap()
+    };
+    let arch = read_arch();
+    let prior = arch["training_prior"].clone();
+    let object: Vec<f64> = serde_json::from_value(prior["object"].clone()).unwrap();
+    assert_eq!(object.len(), 34);
+    assert!((object.iter().sum::<f64>() - 1.0).abs() < 1e-9, "{prior}");
+    let mut bare = arch.clone();
+    bare.as_object_mut().unwrap().remove("training_prior");
+    std::fs::write(&arch_path, bare.to_string()).unwrap();
+    let weights_before = std::fs::read(model.join("classifier.safetensors")).unwrap();
+    ok(&handsight(&["train", "prior", config.to_str().unwrap()]));
+    assert_eq!(read_arch()["training_prior"], prior);
+    assert_eq!(
+        std::fs::read(model.join("classifier.safetensors")).unwrap(),
+        weights_before,
+        "weights untouched"
+    );
+    let card = std::fs::read_to_string(model.join("MODEL_CARD.md")).unwrap();
+    assert!(card.contains("training_prior"), "{card}");
+
     // Eval reproduces the training report's figures.
     let eval_out = base.join("eval");
     ok(&handsight(&[
