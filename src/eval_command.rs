@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 use anyhow::{bail, Context};
-use clap::{Args, Subcommand, ValueEnum};
+use clap::{Args, Subcommand};
 use handsight_perception::{LearnedClassifier, PerceptionConfig};
 
 use crate::dataset::{load_split, markdown, report, write_report, Split};
@@ -19,17 +19,6 @@ pub enum EvalCommand {
     Classifier(EvalArgs),
 }
 
-/// Which split to score.
-#[derive(Clone, Copy, Debug, ValueEnum)]
-pub enum SplitArg {
-    /// Training recordings.
-    Train,
-    /// Validation recordings.
-    Validation,
-    /// Held-out test recordings.
-    Test,
-}
-
 /// Arguments of `handsight eval classifier`.
 #[derive(Args)]
 pub struct EvalArgs {
@@ -40,7 +29,7 @@ pub struct EvalArgs {
     data: PathBuf,
     /// The split to score.
     #[arg(long, value_enum, default_value = "test")]
-    split: SplitArg,
+    split: Split,
     /// Perception parameters (representation, windowing).
     #[arg(long, default_value = "configs/perception.toml")]
     perception: PathBuf,
@@ -76,11 +65,7 @@ fn run_classifier(args: &EvalArgs) -> anyhow::Result<ExitCode> {
     let mut perception = PerceptionConfig::load(&args.perception)?;
     // Windows are built the way the model was trained (its classifier.json).
     perception.representation = model.representation().clone();
-    let split = match args.split {
-        SplitArg::Train => Split::Train,
-        SplitArg::Validation => Split::Validation,
-        SplitArg::Test => Split::Test,
-    };
+    let split = args.split;
     let data = load_split(
         &args.data,
         &perception.representation,

@@ -83,17 +83,8 @@ struct RunCampaignArgs {
     #[arg(long)]
     harvest: Option<PathBuf>,
     /// The split the harvested recordings are labelled with.
-    #[arg(long, default_value = "train", value_parser = parse_split)]
+    #[arg(long, value_enum, default_value = "train")]
     harvest_split: Split,
-}
-
-fn parse_split(s: &str) -> Result<Split, String> {
-    match s {
-        "train" => Ok(Split::Train),
-        "validation" => Ok(Split::Validation),
-        "test" => Ok(Split::Test),
-        other => Err(format!("split `{other}`: allowed train, validation, test")),
-    }
 }
 
 /// Where a campaign's missions are harvested to.

@@ -110,8 +110,9 @@ impl Default for DatasetConfig {
     }
 }
 
-/// Which split a recording belongs to.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+/// Which split a recording belongs to (also a command-line value:
+/// `train`, `validation`, `test`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, clap::ValueEnum)]
 #[serde(rename_all = "snake_case")]
 pub enum Split {
     /// Fits the weights and the normalisation.
