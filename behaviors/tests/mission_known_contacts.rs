@@ -154,7 +154,7 @@ fn a_candidate_whose_verification_never_classified_it_stays_undecided_for_a_seco
 }
 
 #[test]
-fn a_verification_names_the_target_only_at_tau_cls_and_else_leaves_it_undecided() {
+fn a_verification_names_the_target_only_at_its_threshold_and_else_leaves_it_undecided() {
     let m = mission();
     let mut w = m.world().lock();
     let can = class_of("tomato_soup_can");

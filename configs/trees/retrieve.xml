@@ -14,7 +14,7 @@
     exploring), then both hands verify it; if still the target: force
     allocation, admittance grasp with the weight-informed grip force, lift
     10 cm, hold 2 s: retrieved. Verification names the target only at an
-    object confidence of tau_cls or more, as a push must.
+    object confidence of runtime.verification_threshold (0.8) or more.
   - If verification rejects it, it is marked and both arms resume (the
     outer retry starts a new attempt). If verification ended before
     classifying it (no feasible grasp, a hand touched something on the
@@ -32,7 +32,8 @@
     a verification naming the target leads to the grasp. Then not_found.
 
   Blackboard entries the runtime sets: evidence_policy (max_confidence |
-  fused), confidence_threshold (tau_cls), max_repushes.
+  fused), confidence_threshold (tau_cls), verification_threshold,
+  max_repushes.
 -->
 <root BTCPP_format="4" main_tree_to_execute="Retrieve">
   <BehaviorTree ID="Retrieve">
@@ -154,7 +155,7 @@
     </Condition>
     <Action ID="VerifyBimanual">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
-      <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
+      <input_port name="threshold" type="double" default="{verification_threshold}">object confidence verification needs to name the target, in [0, 1]</input_port>
     </Action>
     <Action ID="WatchSearch">
     </Action>

@@ -152,6 +152,10 @@ impl<R: Robot> Mission<R> {
             "confidence_threshold",
             Value::Double(spec.runtime.confidence_threshold),
         )?;
+        set(
+            "verification_threshold",
+            Value::Double(spec.runtime.verification_threshold),
+        )?;
         set("max_repushes", Value::Int(spec.runtime.max_repushes as i64))?;
         let mut registry = Registry::with_builtins();
         register_task_nodes(&mut registry);

@@ -16,6 +16,13 @@ pub struct RuntimeConfig {
     pub rate_hz: f64,
     /// tau_cls: a push's decision is accepted at or above this confidence.
     pub confidence_threshold: f64,
+    /// The object confidence a bimanual verification must reach to name the
+    /// target and lead to the grasp (the blackboard's
+    /// `verification_threshold`, `VerifyBimanual`'s `threshold` port). Not
+    /// in the paper, whose verification decides by its label alone; 0.8
+    /// (not tau_cls): the squeeze is a second look after a confident push,
+    /// and the calibrated classifier's right answers come at 0.85-1.0.
+    pub verification_threshold: f64,
     /// Re-pushes allowed after the first push of a contact (paper: 3).
     pub max_repushes: u32,
     /// The voxel map is exposed for recording every this many cycles.
@@ -99,6 +106,7 @@ impl Default for RuntimeConfig {
         Self {
             rate_hz: 100.0,
             confidence_threshold: 0.9,
+            verification_threshold: 0.8,
             max_repushes: 3,
             map_period_cycles: 10,
             table_contact_band_m: 0.012,
@@ -136,6 +144,13 @@ impl RuntimeConfig {
                 self.confidence_threshold,
                 0.0,
                 false,
+                1.0,
+            ),
+            (
+                "verification_threshold",
+                self.verification_threshold,
+                0.0,
+                true,
                 1.0,
             ),
             (

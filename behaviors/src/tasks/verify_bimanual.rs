@@ -13,7 +13,7 @@ use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
-use super::task_context::{contact_port, need, read_contact, threshold_port};
+use super::task_context::{contact_port, need, read_contact};
 
 /// Contact points the grasp is planned from: the last push's final ones.
 pub const GRASP_CLOUD_POINTS: usize = 300;
@@ -61,8 +61,8 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 /// - SUCCESS: verification names the target (object and weight class;
 ///   under the `fused` evidence policy the squeeze's windows are fused with
 ///   the pushes', `ContactState::verified_belief`) with an object
-///   confidence of at least `threshold` (tau_cls, as a push must reach:
-///   an object is lifted only on confident evidence);
+///   confidence of at least `threshold` (`runtime.verification_threshold`,
+///   0.8: an object is lifted only on confident evidence);
 ///   the hands keep squeezing at the threshold force (grip held) for the
 ///   grasp that follows.
 /// - FAILURE: verification names something else, or the target below
@@ -74,7 +74,7 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 ///   opened).
 ///
 /// Ports: `contact` (int), `threshold` (double, default
-/// `{confidence_threshold}`).
+/// `{verification_threshold}`).
 ///
 /// ```xml
 /// <VerifyBimanual contact="{candidate}"/>
@@ -86,7 +86,14 @@ pub struct VerifyBimanual {
 
 /// Its ports.
 pub fn ports() -> Vec<PortSpec> {
-    vec![contact_port(), threshold_port()]
+    vec![
+        contact_port(),
+        PortSpec::input::<f64>(
+            "threshold",
+            "object confidence verification needs to name the target, in [0, 1]",
+        )
+        .default_value("{verification_threshold}"),
+    ]
 }
 
 impl StatefulAction for VerifyBimanual {
