@@ -131,19 +131,22 @@ fn an_undecided_contact_met_again_is_taken_up_and_one_out_of_pushes_is_passed_ov
     );
 }
 
+/// A contact whose one push named the light can at 0.95, taken for the
+/// target, with one verification started.
+fn candidate(w: &mut MissionWorld) -> u32 {
+    let can = class_of("tomato_soup_can");
+    let id = contact(w, 0.20, -0.15, vec![push(can, WeightClass::Light, 0.95)]);
+    let c = w.contact_mut(id).unwrap();
+    c.taken_as_target = true;
+    c.verification_attempts = 1;
+    id
+}
+
 #[test]
 fn a_candidate_whose_verification_never_classified_it_stays_undecided_for_a_second_try() {
     let m = mission();
     let mut w = m.world().lock();
-    let can = class_of("tomato_soup_can");
-    let id = contact(
-        &mut w,
-        0.20,
-        -0.15,
-        vec![push(can, WeightClass::Light, 0.95)],
-    );
-    w.contact_mut(id).unwrap().taken_as_target = true;
-    w.contact_mut(id).unwrap().verification_attempts = 1;
+    let id = candidate(&mut w);
     assert!(w.is_unfinished(id), "one failed verification: undecided");
     w.contact_mut(id).unwrap().verification_attempts = 2;
     assert!(!w.is_unfinished(id), "out of verifications");
@@ -158,14 +161,7 @@ fn a_verification_names_the_target_only_at_its_threshold_and_else_leaves_it_unde
     let m = mission();
     let mut w = m.world().lock();
     let can = class_of("tomato_soup_can");
-    let id = contact(
-        &mut w,
-        0.20,
-        -0.15,
-        vec![push(can, WeightClass::Light, 0.95)],
-    );
-    w.contact_mut(id).unwrap().taken_as_target = true;
-    w.contact_mut(id).unwrap().verification_attempts = 1;
+    let id = candidate(&mut w);
     assert!(!w.verification_names_target(id, 0.9), "not verified yet");
     // The squeeze names the can, but at 0.6 (the spec's policy is the
     // paper's: the squeeze's own vote).
