@@ -80,7 +80,7 @@ impl MissionWorld {
     }
 
     /// Whether contact `id`'s verification names the target: its verified
-    /// belief under the mission's policy ([`ContactState::verified_belief`])
+    /// belief under the mission's policy ([`super::ContactState::verified_belief`])
     /// is the target's object and weight class with an object confidence
     /// of at least `threshold`. False before a verification.
     pub fn verification_names_target(&self, id: u32, threshold: f64) -> bool {
