@@ -86,23 +86,29 @@ impl FusionConfig {
             ("fusion.object_prior", &self.object_prior, OBJECT_CLASSES),
             ("fusion.weight_prior", &self.weight_prior, WEIGHT_CLASSES),
         ] {
-            if prior.is_empty() {
-                continue;
-            }
-            if prior.len() != k {
-                return Err(bad_config(
-                    field,
-                    format!("{} entries", prior.len()),
-                    &format!("empty or {k} entries"),
-                ));
-            }
-            check_distribution(field, prior)?;
-            if prior.iter().any(|&p| p <= 0.0) {
-                return Err(bad_config(field, "an entry <= 0", "every entry > 0"));
+            if !prior.is_empty() {
+                check_prior(field, prior, k, &format!("empty or {k} entries"))?;
             }
         }
         Ok(())
     }
+}
+
+/// Checks that `prior` is a distribution over `k` classes, every entry
+/// above zero; `field` names it in errors, `allowed` the lengths allowed.
+fn check_prior(field: &str, prior: &[f64], k: usize, allowed: &str) -> Result<(), PerceptionError> {
+    if prior.len() != k {
+        return Err(bad_config(
+            field,
+            format!("{} entries", prior.len()),
+            allowed,
+        ));
+    }
+    check_distribution(field, prior)?;
+    if prior.iter().any(|&p| p <= 0.0) {
+        return Err(bad_config(field, "an entry <= 0", "every entry > 0"));
+    }
+    Ok(())
 }
 
 /// The class frequencies a classifier was trained under: its posteriors
@@ -143,15 +149,22 @@ impl ClassPrior {
     }
 
     /// Checks both heads' lengths and that each is a distribution with
-    /// every entry above zero; `what` names the field in errors.
+    /// every entry above zero; `what` names the field in errors
+    /// (`what.object`, `what.weight`).
     pub fn validate(&self, what: &str) -> Result<(), PerceptionError> {
-        FusionConfig {
-            object_prior: self.object.clone(),
-            weight_prior: self.weight.clone(),
-            ..FusionConfig::default()
-        }
-        .validate()
-        .map_err(|e| bad_config(what, "a prior", &e.to_string()))
+        let allowed = |k: usize| format!("{k} entries");
+        check_prior(
+            &format!("{what}.object"),
+            &self.object,
+            OBJECT_CLASSES,
+            &allowed(OBJECT_CLASSES),
+        )?;
+        check_prior(
+            &format!("{what}.weight"),
+            &self.weight,
+            WEIGHT_CLASSES,
+            &allowed(WEIGHT_CLASSES),
+        )
     }
 }
 

@@ -3,7 +3,8 @@
 //! the verdicts.
 
 use handsight_perception::{
-    fuse, max_confidence, FusionConfig, FusionRule, Label, Posterior, Vote, WeightClass,
+    fuse, max_confidence, FusedEstimate, FusionConfig, FusionRule, Label, Posterior, Vote,
+    WeightClass,
 };
 use handsight_planning::{ObjectId, PushPlan, RepushPlanner};
 use handsight_robot::Hand;
@@ -143,14 +144,7 @@ impl ContactState {
     /// does, whatever the mission's policy, object times weight. 0 before
     /// the first push, or if `fusion` is invalid (the mission checked it).
     pub fn target_probability(&self, target: &Label, fusion: &FusionConfig) -> f64 {
-        let posteriors: Vec<Posterior> = self
-            .pushes
-            .iter()
-            .chain(self.verification.iter())
-            .filter(|r| !r.posteriors.is_empty())
-            .map(belief_posterior)
-            .collect();
-        match fuse(&posteriors, fusion) {
+        match fused_records(self.pushes.iter().chain(self.verification.iter()), fusion) {
             Ok(Some(f)) => {
                 f.posterior
                     .object
@@ -243,11 +237,7 @@ fn fused_belief<'a>(
     records: impl Iterator<Item = &'a PushRecord>,
     fusion: &FusionConfig,
 ) -> Result<Option<Belief>, MissionError> {
-    let pushes: Vec<Posterior> = records
-        .filter(|r| !r.posteriors.is_empty())
-        .map(belief_posterior)
-        .collect();
-    let Some(f) = fuse(&pushes, fusion)? else {
+    let Some(f) = fused_records(records, fusion)? else {
         return Ok(None);
     };
     Ok(Some(Belief {
@@ -255,6 +245,19 @@ fn fused_belief<'a>(
         object_confidence: f.object.confidence,
         weight_confidence: f.weight.confidence,
     }))
+}
+
+/// `records` fused, one observation each (its windows' mean, records
+/// without windows left out); `None` when none has a window.
+fn fused_records<'a>(
+    records: impl Iterator<Item = &'a PushRecord>,
+    fusion: &FusionConfig,
+) -> Result<Option<FusedEstimate>, handsight_perception::PerceptionError> {
+    let pushes: Vec<Posterior> = records
+        .filter(|r| !r.posteriors.is_empty())
+        .map(belief_posterior)
+        .collect();
+    fuse(&pushes, fusion)
 }
 
 /// The voted posterior of a push: the mean of its windows' posteriors.
