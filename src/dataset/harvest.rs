@@ -157,8 +157,7 @@ impl MissionHarvest {
             self.dropped += 1;
             return Ok(());
         };
-        let spans: Vec<&Kept> = self.kept.iter().filter(in_span).collect();
-        for k in spans {
+        for k in self.kept.iter().filter(in_span) {
             let ns = segment_time_ns(k.observation.time_s);
             for &hand in &belief.hands {
                 if self.written_ns[hand].is_none_or(|w| ns > w) {

@@ -101,9 +101,22 @@ impl SyncAction for AllocateGraspForce {
         let allocation = ForceAllocator::solve_once(&problem, &w.spec.control.force_allocation)
             .map_err(|e| NodeError::new(format!("AllocateGraspForce: {e}")))?;
         let AllocationOutcome::Solved(forces) = allocation.outcome.clone() else {
+            // Where each hand feels the object says why: infeasible mostly
+            // means the palms do not press on opposite sides of one object
+            // (a hand on a neighbour, or on an edge), and such a grasp
+            // drops what it lifts.
+            let at: Vec<String> = problem
+                .contacts
+                .iter()
+                .map(|c| {
+                    let p = c.position_m;
+                    format!("{} [{:.3}, {:.3}, {:.3}]", c.hand.name(), p.x, p.y, p.z)
+                })
+                .collect();
             w.note(format!(
-                "force allocation for contact {id}: {:?}",
-                allocation.outcome
+                "force allocation for contact {id}: {:?} (contacts: {})",
+                allocation.outcome,
+                at.join(", ")
             ));
             return Ok(false);
         };
