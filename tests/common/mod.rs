@@ -69,9 +69,14 @@ pub struct Run {
 /// Runs `tests/missions/<mission>.toml` into a fresh directory named
 /// `<test>` and reads its report.
 pub fn run_mission(mission: &str, test: &str) -> Run {
+    run_mission_file(&format!("tests/missions/{mission}.toml"), test)
+}
+
+/// Runs the mission file at `path` (from the project root) into a fresh
+/// directory named `<test>` and reads its report.
+pub fn run_mission_file(path: &str, test: &str) -> Run {
     let dir = out_dir(test);
-    let path = format!("tests/missions/{mission}.toml");
-    let out = handsight(&["run", &path, "--out", dir.to_str().unwrap()]);
+    let out = handsight(&["run", path, "--out", dir.to_str().unwrap()]);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     let text = std::fs::read_to_string(dir.join("report.json"))
         .unwrap_or_else(|e| panic!("{path}: no report.json ({e}); stderr:\n{stderr}"));
