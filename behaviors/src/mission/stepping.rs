@@ -10,7 +10,7 @@ use nalgebra::Point3;
 use super::sweep::sweep;
 use super::world::{ArmSlot, ArmTaskKind, BimanualKind};
 use super::{BeliefEvent, BeliefStage, MissionClassifier, MissionError, MissionWorld, PushRecord};
-use crate::skills::{max_cell_force_n, touched, PushSkill, SkillStatus};
+use crate::skills::{guard_crossed, max_cell_force_n, touched, PushSkill, SkillStatus};
 
 pub(super) const STOP: HandCommand = HandCommand::Twist(Twist {
     linear: nalgebra::Vector3::new(0.0, 0.0, 0.0),
@@ -128,9 +128,21 @@ fn step_arm<R>(
 ) -> Result<HandCommand, MissionError> {
     let skills = w.spec.runtime.skills.clone();
     let repr = w.spec.perception.representation.clone();
+    let off_n = super::sweep::wrist_off_baseline_n(w, hand);
+    let pressed_away = super::sweep::pressed_away(w, hand);
     match &mut w.arms[hand] {
         ArmSlot::Idle => Ok(STOP),
         ArmSlot::Sweep { lift_first } => {
+            if lift_first.as_ref().is_some_and(|p| !p.is_done()) {
+                // The path up and over runs into something (the other
+                // hand, seen: rising into its fingertips from below): the
+                // hand backs off and the sweep's own rules (blocks,
+                // stalls, the other hand near) take over from here.
+                if let Some(away) = pressed_away {
+                    *lift_first = None;
+                    return Ok(super::sweep::back_off(away, &skills));
+                }
+            }
             if let Some(path) = lift_first {
                 if !path.is_done() {
                     let twist = path.step(&w.observation.hands[hand].pose, &skills);
@@ -152,6 +164,27 @@ fn step_arm<R>(
                     timeout_s,
                 } => {
                     *elapsed_s += dt_s;
+                    // Pressed past the skills' guard on any leg, the first
+                    // (straight up, where `touched` is not asked) too: the
+                    // repositioning ends rather than pressing on.
+                    // So does a wrist force off its free baseline by more
+                    // than a sweep's block force with no cell pressed so
+                    // hard: the hand's unskinned edge ran into something
+                    // (seen: into the other hand, which it pushed before
+                    // it past that hand's 15 N cell limit).
+                    let why = guard_crossed(&w.observation.hands[hand], &skills).or_else(|| {
+                        off_n.filter(|f| *f > skills.sweep_block_force_n).map(|f| {
+                            format!(
+                                "its wrist force is {f:.1} N off its free-sweep baseline \
+                                 (skills.sweep_block_force_n = {} N)",
+                                skills.sweep_block_force_n
+                            )
+                        })
+                    });
+                    if let Some(why) = why {
+                        task.outcome = Some(Err(format!("re-push repositioning stopped: {why}")));
+                        return Ok(STOP);
+                    }
                     let mut twist = path.step(&w.observation.hands[hand].pose, &skills);
                     let touching =
                         path.reached() >= 1 && touched(&w.observation.hands[hand], &skills);

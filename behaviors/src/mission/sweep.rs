@@ -11,7 +11,7 @@ use super::perceive::{hand_near_surfaces, without_other_hand};
 use super::stepping::STOP;
 use super::world::{arm_of, ArmSlot};
 use super::{ContactState, MissionError, MissionWorld, Recognised};
-use crate::skills::{move_through, robot_pose};
+use crate::skills::{move_through, robot_pose, skin_guard_away, SkillsConfig};
 
 /// Whether the sweeping `hand` is blocked by something its skin does not
 /// feel: its wrist force (world frame) is more than
@@ -19,6 +19,28 @@ use crate::skills::{move_through, robot_pose};
 /// without skin contact (updated here on such cycles). If so, the unit
 /// direction of that difference: the way the obstacle pushes the hand.
 /// Notes the start of each block.
+/// How far `hand`'s wrist force (world frame) is off its free-sweep
+/// baseline, N; `None` before a baseline was taken.
+pub(super) fn wrist_off_baseline_n(w: &MissionWorld, hand: Hand) -> Option<f64> {
+    let h = &w.observation.hands[hand];
+    let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
+    w.wrist_free_n[hand].map(|b| (force - b).norm())
+}
+
+/// The direction (unit, world) `hand` should back off along when it
+/// presses something hard: a skin cell past the skills' guard
+/// ([`skin_guard_away`]), or the wrist force off its free-sweep baseline
+/// by more than `sweep_block_force_n` (an unskinned edge in contact).
+pub(super) fn pressed_away(w: &MissionWorld, hand: Hand) -> Option<Vector3<f64>> {
+    let skills = &w.spec.runtime.skills;
+    let h = &w.observation.hands[hand];
+    skin_guard_away(h, skills).or_else(|| {
+        let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
+        let off = force - w.wrist_free_n[hand]?;
+        (off.norm() > skills.sweep_block_force_n).then(|| off.normalize())
+    })
+}
+
 fn wrist_blocked(
     w: &mut MissionWorld,
     hand: Hand,
@@ -269,7 +291,13 @@ pub(super) fn sweep(
         w.arms[hand] = ArmSlot::Idle;
         return Ok(STOP);
     }
-    let blocked = wrist_blocked(w, hand, set_is_empty, dt_s);
+    // A cell pressed past the skills' guard by what the sweep does not
+    // take as an object (the other hand, seen and left out; something
+    // under a rising hand) backs the hand off as a wrist block does
+    // (pressing on, or holding still while the other hand moved into it,
+    // a cell went past the 15 N safety limit in 3 of 200 learned missions).
+    let pressed_hard = skin_guard_away(&w.observation.hands[hand], &skills);
+    let blocked = wrist_blocked(w, hand, set_is_empty, dt_s).or(pressed_hard);
     let pose = w.observation.hands[hand].pose;
     let stall_limit_s = skills.sweep_stall_s;
     let (best_m, stalled_s) = &mut w.sweep_progress[hand];
@@ -290,6 +318,9 @@ pub(super) fn sweep(
             search.advance();
             *best_m = f64::INFINITY;
             *stalled_s = 0.0;
+        }
+        if let Some(away) = pressed_hard {
+            command = back_off(away, &skills);
         }
     }
     while let Some(next) = search.next_pose().filter(|_| !other_near) {
@@ -320,10 +351,7 @@ pub(super) fn sweep(
             // Back off along the force that blocks it (held still, the
             // hand kept pressing and stayed blocked): no progress, so the
             // stall rule gives the waypoint up.
-            command = HandCommand::Twist(Twist::new(
-                away * (0.5 * skills.sweep_speed_m_per_s),
-                Vector3::zeros(),
-            ));
+            command = back_off(away, &skills);
             break;
         }
         // Lane waypoints are 1 cm apart: sweep through them at full speed.
@@ -343,6 +371,14 @@ pub(super) fn sweep(
         ));
     }
     Ok(command)
+}
+
+/// Backing off along `away` (unit, world) at half the sweep speed.
+pub(super) fn back_off(away: Vector3<f64>, skills: &SkillsConfig) -> HandCommand {
+    HandCommand::Twist(Twist::new(
+        away * (0.5 * skills.sweep_speed_m_per_s),
+        Vector3::zeros(),
+    ))
 }
 
 /// The sweeping `hand` touches a known object at `points`: they are marked
