@@ -11,13 +11,7 @@ use handsight_behaviors::mission::MissionOutcome;
 fn the_readme_demo_retrieves_the_light_can() {
     let run = common::run_mission_file("configs/missions/retrieve_demo.toml", "readme-demo");
     let r = &run.report;
-    assert_eq!(
-        r.outcome,
-        MissionOutcome::Retrieved,
-        "{}: {}",
-        r.reason,
-        run.stderr
-    );
+    run.assert_outcome(MissionOutcome::Retrieved);
     assert_eq!(run.code, Some(0));
     let gt = r.ground_truth.as_ref().expect("ground truth (simulator)");
     let lifted = gt.lifted.as_ref().expect("an object rose");

@@ -9,13 +9,7 @@ use handsight_behaviors::mission::MissionOutcome;
 fn non_targets_are_marked_and_flown_over_and_the_target_is_retrieved() {
     let run = common::run_mission("among_non_targets", "task-among-non-targets");
     let r = &run.report;
-    assert_eq!(
-        r.outcome,
-        MissionOutcome::Retrieved,
-        "{}: {}",
-        r.reason,
-        run.stderr
-    );
+    run.assert_outcome(MissionOutcome::Retrieved);
     let gt = r.ground_truth.as_ref().expect("ground truth");
     let truth_of = |id: u32| {
         gt.contacts

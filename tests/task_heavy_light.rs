@@ -11,13 +11,7 @@ fn a_heavy_target_gets_more_grip_and_both_are_held() {
     let heavy = common::run_mission("heavy_target", "task-heavy");
     for run in [&light, &heavy] {
         let r = &run.report;
-        assert_eq!(
-            r.outcome,
-            MissionOutcome::Retrieved,
-            "{}: {}",
-            r.reason,
-            run.stderr
-        );
+        run.assert_outcome(MissionOutcome::Retrieved);
         // Held: at the lift height for the whole hold, per ground truth the
         // object rose with the hands.
         assert!(

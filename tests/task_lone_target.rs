@@ -8,13 +8,7 @@ use handsight_behaviors::mission::MissionOutcome;
 fn a_lone_target_in_open_space_is_retrieved() {
     let run = common::run_mission("lone_target", "task-lone-target");
     let r = &run.report;
-    assert_eq!(
-        r.outcome,
-        MissionOutcome::Retrieved,
-        "{}: {}",
-        r.reason,
-        run.stderr
-    );
+    run.assert_outcome(MissionOutcome::Retrieved);
     assert_eq!(run.code, Some(0));
     let id = r.identified.as_ref().expect("an identified target");
     assert_eq!(id.single_hand.label.object, "tomato_soup_can");

@@ -11,13 +11,7 @@ use handsight_behaviors::mission::MissionOutcome;
 fn an_object_the_hand_pushes_where_no_cell_is_is_met_not_shoved_off_the_map() {
     let run = common::run_mission("shoved_target", "task-shoved-target");
     let r = &run.report;
-    assert_eq!(
-        r.outcome,
-        MissionOutcome::Retrieved,
-        "{}: {}",
-        r.reason,
-        run.stderr
-    );
+    run.assert_outcome(MissionOutcome::Retrieved);
     assert!(
         r.notes.iter().any(|n| n.contains("met as an object")),
         "{:#?}",

@@ -9,13 +9,7 @@ use handsight_behaviors::mission::MissionOutcome;
 fn an_absent_target_is_not_found_after_full_coverage() {
     let run = common::run_mission("target_absent", "task-target-absent");
     let r = &run.report;
-    assert_eq!(
-        r.outcome,
-        MissionOutcome::NotFound,
-        "{}: {}",
-        r.reason,
-        run.stderr
-    );
+    run.assert_outcome(MissionOutcome::NotFound);
     assert_eq!(run.code, Some(1));
     assert!(r.coverage_total >= 0.99, "coverage {}", r.coverage_total);
     assert!(r

@@ -7,7 +7,7 @@ use std::ops::Deref;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use handsight_behaviors::mission::MissionReport;
+use handsight_behaviors::mission::{MissionOutcome, MissionReport};
 
 /// Runs `handsight ARGS` from the project root.
 pub fn handsight(args: &[&str]) -> Output {
@@ -64,6 +64,15 @@ pub struct Run {
     pub dir: ScratchDir,
     /// `report.json`.
     pub report: MissionReport,
+}
+
+impl Run {
+    /// Asserts the mission ended `outcome`, showing its reason and stderr
+    /// when it did not.
+    pub fn assert_outcome(&self, outcome: MissionOutcome) {
+        let r = &self.report;
+        assert_eq!(r.outcome, outcome, "{}: {}", r.reason, self.stderr);
+    }
 }
 
 /// Runs `tests/missions/<mission>.toml` into a fresh directory named
