@@ -128,7 +128,7 @@ fn step_arm<R>(
 ) -> Result<HandCommand, MissionError> {
     let skills = w.spec.runtime.skills.clone();
     let repr = w.spec.perception.representation.clone();
-    let off_n = super::sweep::wrist_off_baseline_n(w, hand);
+    let off_n = super::sweep::wrist_off_baseline(w, hand).map(|v| v.norm());
     let pressed_away = super::sweep::pressed_away(w, hand);
     match &mut w.arms[hand] {
         ArmSlot::Idle => Ok(STOP),

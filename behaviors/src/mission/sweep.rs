@@ -13,18 +13,12 @@ use super::world::{arm_of, ArmSlot};
 use super::{ContactState, MissionError, MissionWorld, Recognised};
 use crate::skills::{move_through, robot_pose, skin_guard_away, SkillsConfig};
 
-/// Whether the sweeping `hand` is blocked by something its skin does not
-/// feel: its wrist force (world frame) is more than
-/// `skills.sweep_block_force_n` off the baseline it has while sweeping
-/// without skin contact (updated here on such cycles). If so, the unit
-/// direction of that difference: the way the obstacle pushes the hand.
-/// Notes the start of each block.
-/// How far `hand`'s wrist force (world frame) is off its free-sweep
-/// baseline, N; `None` before a baseline was taken.
-pub(super) fn wrist_off_baseline_n(w: &MissionWorld, hand: Hand) -> Option<f64> {
+/// `hand`'s wrist force (world frame) less its free-sweep baseline, N;
+/// `None` before a baseline was taken.
+pub(super) fn wrist_off_baseline(w: &MissionWorld, hand: Hand) -> Option<Vector3<f64>> {
     let h = &w.observation.hands[hand];
     let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
-    w.wrist_free_n[hand].map(|b| (force - b).norm())
+    w.wrist_free_n[hand].map(|b| force - b)
 }
 
 /// The direction (unit, world) `hand` should back off along when it
@@ -33,14 +27,18 @@ pub(super) fn wrist_off_baseline_n(w: &MissionWorld, hand: Hand) -> Option<f64> 
 /// by more than `sweep_block_force_n` (an unskinned edge in contact).
 pub(super) fn pressed_away(w: &MissionWorld, hand: Hand) -> Option<Vector3<f64>> {
     let skills = &w.spec.runtime.skills;
-    let h = &w.observation.hands[hand];
-    skin_guard_away(h, skills).or_else(|| {
-        let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
-        let off = force - w.wrist_free_n[hand]?;
+    skin_guard_away(&w.observation.hands[hand], skills).or_else(|| {
+        let off = wrist_off_baseline(w, hand)?;
         (off.norm() > skills.sweep_block_force_n).then(|| off.normalize())
     })
 }
 
+/// Whether the sweeping `hand` is blocked by something its skin does not
+/// feel: its wrist force (world frame) is more than
+/// `skills.sweep_block_force_n` off the baseline it has while sweeping
+/// without skin contact (updated here on such cycles). If so, the unit
+/// direction of that difference: the way the obstacle pushes the hand.
+/// Notes the start of each block.
 fn wrist_blocked(
     w: &mut MissionWorld,
     hand: Hand,
