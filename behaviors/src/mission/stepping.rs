@@ -130,10 +130,6 @@ fn step_arm<R>(
     let repr = w.spec.perception.representation.clone();
     let off_n = super::sweep::wrist_off_baseline(w, hand).map(|v| v.norm());
     let pressed_away = super::sweep::pressed_away(w, hand);
-    if !matches!(w.arms[hand], ArmSlot::Sweep { .. }) {
-        // A back-off belongs to the sweep it interrupted.
-        w.backing_off[hand] = None;
-    }
     match &mut w.arms[hand] {
         ArmSlot::Idle => Ok(STOP),
         ArmSlot::Sweep { lift_first } => {

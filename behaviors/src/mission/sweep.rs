@@ -8,7 +8,6 @@ use handsight_robot::{Hand, HandCommand, Twist};
 use nalgebra::{Point3, Vector3};
 
 use super::perceive::{hand_near_surfaces, without_other_hand};
-use super::safety::inside_workspace;
 use super::stepping::STOP;
 use super::world::{arm_of, ArmSlot};
 use super::{ContactState, MissionError, MissionWorld, Recognised};
@@ -123,12 +122,6 @@ fn counts_as_marked(p: &Point3<f64>, [lo, hi]: [[f64; 2]; 2], regions: &[Collisi
             .iter()
             .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01))
 }
-
-/// How far a blocked sweeping hand backs off, m.
-const BACK_OFF_M: f64 = 0.01;
-
-/// A backing-off hand stops this far inside the workspace box, m.
-const BACK_OFF_MARGIN_M: f64 = 0.02;
 
 /// A press this close to the hand's last press is the same one again, m.
 const PRESS_AGAIN_M: f64 = 0.03;
@@ -304,8 +297,6 @@ pub(super) fn sweep(
     let pressed_hard = skin_guard_away(&w.observation.hands[hand], &skills);
     let blocked = wrist_blocked(w, hand, set_is_empty, dt_s).or(pressed_hard);
     let pose = w.observation.hands[hand].pose;
-    let limits = &w.spec.limits;
-    let mut backing = w.backing_off[hand];
     let stall_limit_s = skills.sweep_stall_s;
     let (best_m, stalled_s) = &mut w.sweep_progress[hand];
     let other_near = w.other_hand_near[hand];
@@ -354,28 +345,11 @@ pub(super) fn sweep(
             *stalled_s = 0.0;
             continue;
         }
-        // Back off along the force that blocks it (held still, the hand
-        // kept pressing and stayed blocked) for `BACK_OFF_M` whatever the
-        // force does meanwhile (backing off one cycle at a time, the hand
-        // swept on at full speed whenever the force dipped under the
-        // limit and so drove on into what blocked it), and never out of
-        // the workspace: no progress, so the stall rule gives the
-        // waypoint up.
         if let Some(away) = blocked {
-            if backing.is_none() {
-                backing = Some((away, BACK_OFF_M));
-            }
-        }
-        if let Some((away, left_m)) = backing {
-            let step_m = 0.5 * skills.sweep_speed_m_per_s * dt_s;
-            let ahead = Point3::from(pose.position_m + away * (step_m + BACK_OFF_MARGIN_M));
-            if inside_workspace(&ahead, limits, 0.0) {
-                command = back_off(away, &skills);
-                backing = (left_m > step_m).then_some((away, left_m - step_m));
-            } else {
-                command = STOP;
-                backing = None;
-            }
+            // Back off along the force that blocks it (held still, the
+            // hand kept pressing and stayed blocked): no progress, so the
+            // stall rule gives the waypoint up.
+            command = back_off(away, &skills);
             break;
         }
         // Lane waypoints are 1 cm apart: sweep through them at full speed.
@@ -387,7 +361,6 @@ pub(super) fn sweep(
         ));
         break;
     }
-    w.backing_off[hand] = backing;
     if let Some(p) = skipped {
         w.note(format!(
             "{} hand made no progress for {stall_limit_s} s; waypoint {:?} skipped",
