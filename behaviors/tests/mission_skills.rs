@@ -12,7 +12,7 @@ use handsight_control::ControlConfig;
 use handsight_perception::{RepresentationConfig, WindowingConfig, CELLS};
 use handsight_robot::{Command, EePose, Hand, HandCommand, PerHand, Robot};
 use handsight_sim::{Catalogue, ObjectShape, Placement, Scene, SimConfig, SimRobot, WeightClass};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 const DT_S: f64 = 0.01;
 
@@ -215,6 +215,61 @@ fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on(
 }
 
 #[test]
+fn a_squeeze_with_nothing_between_the_palms_stops_before_the_hands_press_each_other() {
+    // The grasp's centre is where no object is (a pushed object's centre
+    // estimated wrong): closing, the palms would meet and the skin would
+    // take the other hand for the object.
+    let config = SimConfig::with_seed(14);
+    let mut robot = SimRobot::new(config, &Scene::default()).unwrap();
+    let skills = SkillsConfig::default();
+    let control = ControlConfig::default();
+    let repr = RepresentationConfig::default();
+    let (left_q, right_q) = palms_facing_each_other();
+    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
+    let obs = robot.observe().unwrap();
+    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
+    let paths = PerHand::new(
+        vec![at(0.12, left_q), at(0.07, left_q)],
+        vec![at(-0.12, right_q), at(-0.07, right_q)],
+    );
+    let palm_offset_m = 0.015;
+    let mut squeeze = VerificationSqueeze::new(
+        paths,
+        PerHand::new(-Vector3::y(), Vector3::y()),
+        &control.grasp_closing,
+        &skills,
+        start,
+    )
+    .unwrap()
+    .with_centre(Point3::new(0.3, 0.0, 0.065), palm_offset_m);
+    let mut peak_n: f64 = 0.0;
+    let used = drive(&mut robot, 60.0, |obs| {
+        for hand in Hand::BOTH {
+            peak_n = peak_n.max(handsight_behaviors::skills::max_cell_force_n(
+                &obs.hands[hand],
+            ));
+        }
+        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
+        (!squeeze.status().is_finished()).then_some(Command {
+            hands: cmd,
+            gripper_width_m: None,
+        })
+    });
+    let status = squeeze.status().clone();
+    eprintln!("squeeze on nothing: {status:?} after {used:.2} s, peak cell {peak_n:.2} N");
+    let SkillStatus::Failed(why) = status else {
+        panic!("the squeeze did not stop: {status:?}");
+    };
+    assert!(why.contains("nothing between the palms"), "{why}");
+    assert!(squeeze.trajectory().frames().is_empty());
+    // Stopped a palm's thickness short of the centre: the palms never met.
+    let obs = robot.observe().unwrap();
+    let gap_m = obs.hands.left.pose.position_m.y - obs.hands.right.pose.position_m.y;
+    assert!(gap_m > 2.0 * palm_offset_m, "origins {gap_m} m apart");
+    assert!(peak_n < skills.approach_touch_force_n, "peak {peak_n} N");
+}
+
+#[test]
 fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands() {
     let config = SimConfig::with_seed(12);
     let half_width = 0.04;
@@ -232,6 +287,7 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
         vec![at(gap + 0.05, left_q), at(gap, left_q)],
         vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
     );
+    // The box is where the grasp's centre is: the centre check never fires.
     let mut squeeze = VerificationSqueeze::new(
         paths,
         PerHand::new(-Vector3::y(), Vector3::y()),
@@ -239,7 +295,8 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
         &skills,
         start,
     )
-    .unwrap();
+    .unwrap()
+    .with_centre(Point3::new(0.3, 0.0, 0.065), 0.015);
     let used = drive(&mut robot, 30.0, |obs| {
         let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
         (!squeeze.status().is_finished()).then_some(Command {

@@ -120,6 +120,7 @@ impl<R: Robot> Mission<R> {
             near_surface_s: PerHand::default(),
             wrist_free_n: PerHand::new(None, None),
             blocked: PerHand::new(false, false),
+            backing_off: PerHand::new(None, None),
             block_noted_s: PerHand::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
             sweep_progress: PerHand::new((f64::INFINITY, 0.0), (f64::INFINITY, 0.0)),
             last_pass_over_s: PerHand::new(f64::NEG_INFINITY, f64::NEG_INFINITY),

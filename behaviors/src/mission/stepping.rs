@@ -128,8 +128,22 @@ fn step_arm<R>(
 ) -> Result<HandCommand, MissionError> {
     let skills = w.spec.runtime.skills.clone();
     let repr = w.spec.perception.representation.clone();
-    let off_n = super::sweep::wrist_off_baseline(w, hand).map(|v| v.norm());
-    let pressed_away = super::sweep::pressed_away(w, hand);
+    // Whether the hand presses something hard, asked only where it is
+    // acted on: on a path up and over a marked object, and repositioning.
+    let guarded = match &w.arms[hand] {
+        ArmSlot::Sweep { lift_first } => lift_first.as_ref().is_some_and(|p| !p.is_done()),
+        ArmSlot::Task(t) => t.outcome.is_none() && matches!(t.kind, ArmTaskKind::Reposition { .. }),
+        ArmSlot::Idle => false,
+    };
+    let pressed = if guarded {
+        super::sweep::pressed_hard(w, hand)
+    } else {
+        None
+    };
+    if !matches!(w.arms[hand], ArmSlot::Sweep { .. }) {
+        // A back-off belongs to the sweep it interrupted.
+        w.backing_off[hand] = None;
+    }
     match &mut w.arms[hand] {
         ArmSlot::Idle => Ok(STOP),
         ArmSlot::Sweep { lift_first } => {
@@ -138,7 +152,7 @@ fn step_arm<R>(
                 // hand, seen: rising into its fingertips from below): the
                 // hand backs off and the sweep's own rules (blocks,
                 // stalls, the other hand near) take over from here.
-                if let Some(away) = pressed_away {
+                if let Some((away, _)) = pressed {
                     *lift_first = None;
                     return Ok(super::sweep::back_off(away, &skills));
                 }
@@ -164,23 +178,13 @@ fn step_arm<R>(
                     timeout_s,
                 } => {
                     *elapsed_s += dt_s;
-                    // Pressed past the skills' guard on any leg, the first
-                    // (straight up, where `touched` is not asked) too: the
-                    // repositioning ends rather than pressing on.
-                    // So does a wrist force off its free baseline by more
-                    // than a sweep's block force with no cell pressed so
-                    // hard: the hand's unskinned edge ran into something
-                    // (seen: into the other hand, which it pushed before
-                    // it past that hand's 15 N cell limit).
-                    let why = guard_crossed(&w.observation.hands[hand], &skills).or_else(|| {
-                        off_n.filter(|f| *f > skills.sweep_block_force_n).map(|f| {
-                            format!(
-                                "its wrist force is {f:.1} N off its free-sweep baseline \
-                                 (skills.sweep_block_force_n = {} N)",
-                                skills.sweep_block_force_n
-                            )
-                        })
-                    });
+                    // Pressed hard on any leg, the first (straight up,
+                    // where `touched` is not asked) too, or past the
+                    // wrist guard: the repositioning ends rather than
+                    // pressing on.
+                    let why = pressed
+                        .map(|(_, why)| why)
+                        .or_else(|| guard_crossed(&w.observation.hands[hand], &skills));
                     if let Some(why) = why {
                         task.outcome = Some(Err(format!("re-push repositioning stopped: {why}")));
                         return Ok(STOP);

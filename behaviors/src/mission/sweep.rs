@@ -8,28 +8,54 @@ use handsight_robot::{Hand, HandCommand, Twist};
 use nalgebra::{Point3, Vector3};
 
 use super::perceive::{hand_near_surfaces, without_other_hand};
+use super::safety::inside_workspace;
 use super::stepping::STOP;
 use super::world::{arm_of, ArmSlot};
 use super::{ContactState, MissionError, MissionWorld, Recognised};
-use crate::skills::{move_through, robot_pose, skin_guard_away, SkillsConfig};
+use crate::skills::{max_cell_force_n, move_through, robot_pose, skin_guard_away, SkillsConfig};
+
+/// `hand`'s wrist force in the world frame, N (the hand's weight included).
+fn wrist_force_world_n(w: &MissionWorld, hand: Hand) -> Vector3<f64> {
+    let h = &w.observation.hands[hand];
+    h.pose.to_isometry().rotation * h.wrist_wrench.force
+}
 
 /// `hand`'s wrist force (world frame) less its free-sweep baseline, N;
 /// `None` before a baseline was taken.
-pub(super) fn wrist_off_baseline(w: &MissionWorld, hand: Hand) -> Option<Vector3<f64>> {
-    let h = &w.observation.hands[hand];
-    let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
-    w.wrist_free_n[hand].map(|b| force - b)
+fn wrist_off_baseline(w: &MissionWorld, hand: Hand) -> Option<Vector3<f64>> {
+    w.wrist_free_n[hand].map(|b| wrist_force_world_n(w, hand) - b)
 }
 
-/// The direction (unit, world) `hand` should back off along when it
-/// presses something hard: a skin cell past the skills' guard
-/// ([`skin_guard_away`]), or the wrist force off its free-sweep baseline
-/// by more than `sweep_block_force_n` (an unskinned edge in contact).
-pub(super) fn pressed_away(w: &MissionWorld, hand: Hand) -> Option<Vector3<f64>> {
+/// Whether a moving `hand` presses something hard, and if so the direction
+/// (unit, world) to back off along and why: a skin cell past the skills'
+/// guard ([`skin_guard_away`]), or the wrist force off its free-sweep
+/// baseline by more than `sweep_block_force_n` (an unskinned edge in
+/// contact: seen, the hand's edge pushing the other hand's cells past
+/// their 15 N limit).
+pub(super) fn pressed_hard(w: &MissionWorld, hand: Hand) -> Option<(Vector3<f64>, String)> {
     let skills = &w.spec.runtime.skills;
-    skin_guard_away(&w.observation.hands[hand], skills).or_else(|| {
-        let off = wrist_off_baseline(w, hand)?;
-        (off.norm() > skills.sweep_block_force_n).then(|| off.normalize())
+    let h = &w.observation.hands[hand];
+    if let Some(away) = skin_guard_away(h, skills) {
+        return Some((
+            away,
+            format!(
+                "a skin cell felt {:.2} N > runtime.skills.guard_skin_cell_force_n = {} N",
+                max_cell_force_n(h),
+                skills.guard_skin_cell_force_n
+            ),
+        ));
+    }
+    let off = wrist_off_baseline(w, hand)?;
+    let off_n = off.norm();
+    (off_n > skills.sweep_block_force_n).then(|| {
+        (
+            off / off_n,
+            format!(
+                "its wrist force is {off_n:.1} N off its free-sweep baseline \
+                 (runtime.skills.sweep_block_force_n = {} N)",
+                skills.sweep_block_force_n
+            ),
+        )
     })
 }
 
@@ -45,11 +71,10 @@ fn wrist_blocked(
     no_contact: bool,
     dt_s: f64,
 ) -> Option<Vector3<f64>> {
-    let h = &w.observation.hands[hand];
-    let force = h.pose.to_isometry().rotation * h.wrist_wrench.force;
+    let force = wrist_force_world_n(w, hand);
     let tau_s = w.spec.runtime.skin_baseline_tau_s;
     let limit = w.spec.runtime.skills.sweep_block_force_n;
-    let off = w.wrist_free_n[hand].map_or_else(Vector3::zeros, |b| force - b);
+    let off = wrist_off_baseline(w, hand).unwrap_or_else(Vector3::zeros);
     let off_n = off.norm();
     let blocked = off_n > limit;
     if no_contact && !blocked {
@@ -64,7 +89,7 @@ fn wrist_blocked(
         && now - w.block_noted_s[hand] >= w.spec.runtime.skills.sweep_stall_s
     {
         w.block_noted_s[hand] = now;
-        let p = h.pose.position_m;
+        let p = w.observation.hands[hand].pose.position_m;
         w.note(format!(
             "{} hand blocked at {:?}: its wrist force is {off_n:.1} N off its free-sweep \
              baseline with no skin force (skills.sweep_block_force_n = {limit} N): backing off",
@@ -122,6 +147,12 @@ fn counts_as_marked(p: &Point3<f64>, [lo, hi]: [[f64; 2]; 2], regions: &[Collisi
             .iter()
             .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01))
 }
+
+/// How far a blocked sweeping hand backs off, m.
+const BACK_OFF_M: f64 = 0.01;
+
+/// A backing-off hand stops this far inside the workspace box, m.
+const BACK_OFF_MARGIN_M: f64 = 0.02;
 
 /// A press this close to the hand's last press is the same one again, m.
 const PRESS_AGAIN_M: f64 = 0.03;
@@ -294,9 +325,11 @@ pub(super) fn sweep(
     // under a rising hand) backs the hand off as a wrist block does
     // (pressing on, or holding still while the other hand moved into it,
     // a cell went past the 15 N safety limit in 3 of 200 learned missions).
-    let pressed_hard = skin_guard_away(&w.observation.hands[hand], &skills);
-    let blocked = wrist_blocked(w, hand, set_is_empty, dt_s).or(pressed_hard);
+    let skin_pressed = skin_guard_away(&w.observation.hands[hand], &skills);
+    let blocked = wrist_blocked(w, hand, set_is_empty, dt_s).or(skin_pressed);
     let pose = w.observation.hands[hand].pose;
+    let limits = &w.spec.limits;
+    let mut backing = w.backing_off[hand];
     let stall_limit_s = skills.sweep_stall_s;
     let (best_m, stalled_s) = &mut w.sweep_progress[hand];
     let other_near = w.other_hand_near[hand];
@@ -317,7 +350,7 @@ pub(super) fn sweep(
             *best_m = f64::INFINITY;
             *stalled_s = 0.0;
         }
-        if let Some(away) = pressed_hard {
+        if let Some(away) = skin_pressed {
             command = back_off(away, &skills);
         }
     }
@@ -345,11 +378,28 @@ pub(super) fn sweep(
             *stalled_s = 0.0;
             continue;
         }
+        // Back off along the force that blocks it (held still, the hand
+        // kept pressing and stayed blocked) for `BACK_OFF_M` whatever the
+        // force does meanwhile (backing off one cycle at a time, the hand
+        // swept on at full speed whenever the force dipped under the
+        // limit and so drove on into what blocked it), and never out of
+        // the workspace: no progress, so the stall rule gives the
+        // waypoint up.
         if let Some(away) = blocked {
-            // Back off along the force that blocks it (held still, the
-            // hand kept pressing and stayed blocked): no progress, so the
-            // stall rule gives the waypoint up.
-            command = back_off(away, &skills);
+            if backing.is_none() {
+                backing = Some((away, BACK_OFF_M));
+            }
+        }
+        if let Some((away, left_m)) = backing {
+            let step_m = 0.5 * skills.sweep_speed_m_per_s * dt_s;
+            let ahead = Point3::from(pose.position_m + away * (step_m + BACK_OFF_MARGIN_M));
+            if inside_workspace(&ahead, limits, 0.0) {
+                command = back_off(away, &skills);
+                backing = (left_m > step_m).then_some((away, left_m - step_m));
+            } else {
+                command = STOP;
+                backing = None;
+            }
             break;
         }
         // Lane waypoints are 1 cm apart: sweep through them at full speed.
@@ -361,6 +411,7 @@ pub(super) fn sweep(
         ));
         break;
     }
+    w.backing_off[hand] = backing;
     if let Some(p) = skipped {
         w.note(format!(
             "{} hand made no progress for {stall_limit_s} s; waypoint {:?} skipped",

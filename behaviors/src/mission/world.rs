@@ -116,6 +116,9 @@ pub struct MissionWorld {
     pub wrist_free_n: PerHand<Option<Vector3<f64>>>,
     /// Whether each sweeping hand is blocked now (for the note's edge).
     pub blocked: PerHand<bool>,
+    /// Each sweeping hand's back-off from a block under way: the unit
+    /// direction (world) and the distance still to go, m.
+    pub backing_off: PerHand<Option<(Vector3<f64>, f64)>>,
     /// When each hand's last block was noted, s.
     pub block_noted_s: PerHand<f64>,
     /// When each sweeping hand last re-planned over a marked object it

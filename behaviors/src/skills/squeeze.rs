@@ -8,7 +8,7 @@ use handsight_control::{ClosingPhase, GraspClosing, GraspClosingConfig};
 use handsight_perception::RepresentationConfig;
 use handsight_planning::BimanualGrasp;
 use handsight_robot::{EePose, Hand, HandCommand, Observation, PerHand, Twist, Wrench};
-use nalgebra::{Isometry3, Translation3, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 
 use super::force_guard::{guard_crossed, max_cell_force_n, touched};
 use super::hand_frames::{hand_measurement, robot_orientation, skin_tare};
@@ -43,6 +43,17 @@ pub struct VerificationSqueeze {
     closing_timeout_s: f64,
     contact_force_n: PerHand<f64>,
     tare: PerHand<Wrench>,
+    centre_check: Option<CentreCheck>,
+}
+
+/// A synthesised grasp's centre, which a closing hand's origin must not
+/// come nearer (along its closing direction) than `min_ahead_m`: a palm at
+/// the centre with the hands not both touching has closed on nothing there
+/// (air, or the other hand coming the other way).
+#[derive(Clone, Copy, Debug)]
+struct CentreCheck {
+    centre_m: Point3<f64>,
+    min_ahead_m: f64,
 }
 
 impl VerificationSqueeze {
@@ -80,6 +91,7 @@ impl VerificationSqueeze {
             closing_timeout_s: skills.timeout_s(closing_nominal_s),
             contact_force_n: PerHand::default(),
             tare: PerHand::default(),
+            centre_check: None,
         })
     }
 
@@ -88,10 +100,12 @@ impl VerificationSqueeze {
     /// `transit_height_m`, higher over tall marked objects), moves over its approach pose,
     /// descends to it, then goes in to `pre_touch_gap_m` short of the touch
     /// distance (at least `min_touch_distance_m`: a cloud seen from one side
-    /// underestimates the width), palm on the grasp axis.
+    /// underestimates the width), palm on the grasp axis; checked against
+    /// the grasp's centre with `palm_offset_m` ([`Self::with_centre`]).
     pub fn from_grasp(
         grasp: &BimanualGrasp,
         min_touch_distance_m: f64,
+        palm_offset_m: f64,
         transit_z_m: f64,
         start: PerHand<EePose>,
         closing: &GraspClosingConfig,
@@ -128,7 +142,21 @@ impl VerificationSqueeze {
             ];
             directions[hand] = n;
         }
-        Self::new(paths, directions, closing, skills, start)
+        Ok(Self::new(paths, directions, closing, skills, start)?
+            .with_centre(grasp.centre_m, palm_offset_m))
+    }
+
+    /// This squeeze, ended when a hand's origin closes to within
+    /// `palm_offset_m` (origin to palm) of `centre_m` (world), along its
+    /// closing direction, before both hands touch: there is nothing between
+    /// the palms where the object was thought to be (air, or the other hand
+    /// coming the other way, which the skin would take for the object).
+    pub fn with_centre(mut self, centre_m: Point3<f64>, palm_offset_m: f64) -> Self {
+        self.centre_check = Some(CentreCheck {
+            centre_m,
+            min_ahead_m: palm_offset_m,
+        });
+        self
     }
 
     /// One cycle: the command for both hands.
@@ -215,6 +243,11 @@ impl VerificationSqueeze {
                 let touching = Hand::BOTH
                     .into_iter()
                     .all(|h| self.closers[h].phase() == ClosingPhase::Regulating);
+                if self.phase == Phase::Closing && !touching {
+                    if let Some(why) = self.closed_past_centre(obs) {
+                        return Ok(self.fail(why));
+                    }
+                }
                 match self.phase {
                     Phase::Closing if touching => self.enter(Phase::Recording),
                     Phase::Closing if self.phase_s > self.closing_timeout_s => {
@@ -235,6 +268,26 @@ impl VerificationSqueeze {
                 Ok(out)
             }
         }
+    }
+
+    /// Why the closing has gone past the grasp's centre with no object
+    /// between the palms, if it has: a hand's origin is nearer the centre,
+    /// along its closing direction, than the check allows.
+    fn closed_past_centre(&self, obs: &Observation) -> Option<String> {
+        let check = self.centre_check?;
+        Hand::BOTH.into_iter().find_map(|hand| {
+            let ahead_m = (check.centre_m - obs.hands[hand].pose.position_m)
+                .coords
+                .dot(&self.directions[hand]);
+            (ahead_m < check.min_ahead_m).then(|| {
+                format!(
+                    "{} hand's origin came within {:.3} m of the grasp centre along its closing direction (its palm is {:.3} m from the origin) before both hands touched: nothing between the palms there",
+                    hand.name(),
+                    ahead_m,
+                    check.min_ahead_m
+                )
+            })
+        })
     }
 
     fn enter(&mut self, phase: Phase) {

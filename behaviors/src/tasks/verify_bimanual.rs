@@ -138,7 +138,8 @@ impl StatefulAction for VerifyBimanual {
             synthesize_bimanual_grasp(&cloud, &regions, w.table_z_m(), &w.spec.planning)
                 .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
         let planning = &w.spec.planning;
-        let min_touch = planning.hand.half_extents_m[0] + planning.push.assumed_object_radius_m;
+        let palm_offset = planning.hand.half_extents_m[0];
+        let min_touch = palm_offset + planning.push.assumed_object_radius_m;
         w.identified = Some(id);
         if let Some(c) = w.contact_mut(id) {
             c.verification_attempts += 1;
@@ -172,6 +173,7 @@ impl StatefulAction for VerifyBimanual {
         let squeeze = VerificationSqueeze::from_grasp(
             &grasp,
             min_touch,
+            palm_offset,
             w.transit_z_m(),
             start,
             &w.spec.control.grasp_closing,
