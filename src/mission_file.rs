@@ -44,7 +44,7 @@ use handsight_perception::{
     NEGATIVE_OBJECT, OBJECT_CLASSES,
 };
 use handsight_planning::PlanningConfig;
-use handsight_sim::{Catalogue, Noise, Placement, Scene, SimConfig};
+use handsight_sim::{Catalogue, Noise, Placement, Scene, SceneArea, SimConfig};
 use serde::Deserialize;
 use toml::Spanned;
 
@@ -476,15 +476,15 @@ impl LoadedMission {
     /// Builds the scene: reads the file, or draws the random scatter.
     pub fn build_scene(&self) -> anyhow::Result<Scene> {
         self.check_sim_frame()?;
-        let bounds = self.sim.world.workspace_bounds_m();
+        let area = self.sim.scene_area();
         match &self.scene {
-            SceneChoice::File(f) => Scene::load(f, &self.catalogue, bounds)
+            SceneChoice::File(f) => Scene::load(f, &self.catalogue, area)
                 .with_context(|| format!("{}: scene.file", self.path.display())),
             SceneChoice::Random(r) => {
                 let seed = r.seed.unwrap_or(self.spec.seed);
                 random_scene(
                     &self.catalogue,
-                    bounds,
+                    &area,
                     self.spec.target,
                     r.objects,
                     r.target,
@@ -544,15 +544,17 @@ fn target_label(
 /// A seeded random scene of `objects` objects: with the target placed at a
 /// random pose and the rest scattered by the simulator's scene scatter
 /// (never the target's object class), or, when absent, all scattered from
-/// every other class.
+/// every other class. Every object stands 3 cm or more inside the area's
+/// workspace and from what it keeps clear (the hands' start footprints).
 pub fn random_scene(
     catalogue: &Catalogue,
-    bounds_m: [f64; 4],
+    area: &SceneArea,
     target: Label,
     objects: usize,
     presence: TargetPresence,
     seed: u64,
 ) -> anyhow::Result<Scene> {
+    let bounds_m = area.workspace_m;
     let target_spec = &catalogue.object[target.object];
     let others: Vec<String> = catalogue
         .object
@@ -599,6 +601,7 @@ pub fn random_scene(
                 && fp[1] <= bounds_m[1] - margin_m
                 && fp[2] >= bounds_m[2] + margin_m
                 && fp[3] <= bounds_m[3] - margin_m
+                && area.blocked_by(&fp, margin_m).is_none()
             {
                 placed = Some(candidate);
                 break;
@@ -630,7 +633,7 @@ pub fn random_scene(
         &text,
         &format!("random scene (seed {seed})"),
         catalogue,
-        bounds_m,
+        area.clone(),
     )
     .map_err(|e| anyhow!("{e}"))
 }
@@ -790,12 +793,12 @@ mod tests {
     #[test]
     fn random_scenes_hold_or_lack_the_target_and_repeat_by_seed() {
         let m = parse(&format!("{TARGET}{RANDOM}")).unwrap();
-        let bounds = m.sim.world.workspace_bounds_m();
+        let bounds = m.sim.scene_area();
         for objects in 2..=6 {
             for seed in 0..4 {
                 let present = random_scene(
                     &m.catalogue,
-                    bounds,
+                    &bounds,
                     m.spec.target,
                     objects,
                     TargetPresence::Present,
@@ -815,7 +818,7 @@ mod tests {
                 );
                 let absent = random_scene(
                     &m.catalogue,
-                    bounds,
+                    &bounds,
                     m.spec.target,
                     objects,
                     TargetPresence::Absent,
@@ -829,7 +832,7 @@ mod tests {
                     .all(|p| p.name != "tomato_soup_can"));
                 let again = random_scene(
                     &m.catalogue,
-                    bounds,
+                    &bounds,
                     m.spec.target,
                     objects,
                     TargetPresence::Absent,
@@ -842,7 +845,7 @@ mod tests {
         // Campaign seeds use all 64 bits (TOML integers do not).
         let big = random_scene(
             &m.catalogue,
-            bounds,
+            &bounds,
             m.spec.target,
             3,
             TargetPresence::Present,
@@ -850,5 +853,40 @@ mod tests {
         )
         .unwrap();
         assert_eq!(big.placements.len(), 3);
+    }
+
+    #[test]
+    fn random_scenes_keep_the_hands_start_clear() {
+        // A hand that starts inside an object throws it, often off the
+        // map: the search then covers everything and never meets it.
+        let m = parse(&format!("{TARGET}{RANDOM}")).unwrap();
+        let area = m.sim.scene_area();
+        assert_eq!(area.keep_clear.len(), 2);
+        let bare = SceneArea::from(area.workspace_m);
+        let mut in_the_way_without = 0;
+        for seed in 0..300 {
+            let presence = if seed % 4 == 0 {
+                TargetPresence::Absent
+            } else {
+                TargetPresence::Present
+            };
+            let scene =
+                random_scene(&m.catalogue, &area, m.spec.target, 6, presence, seed).unwrap();
+            for p in &scene.placements {
+                let fp = p.footprint_m();
+                assert!(area.blocked_by(&fp, 0.0).is_none(), "seed {seed}: {p:?}");
+            }
+            let unkept =
+                random_scene(&m.catalogue, &bare, m.spec.target, 6, presence, seed).unwrap();
+            in_the_way_without += unkept
+                .placements
+                .iter()
+                .any(|p| area.blocked_by(&p.footprint_m(), 0.0).is_some())
+                as usize;
+        }
+        // Without the hands kept clear some scenes put an object there
+        // (the check above is not vacuous).
+        eprintln!("scenes with an object in a hand's start without the keep-clear: {in_the_way_without} of 300");
+        assert!(in_the_way_without > 0);
     }
 }

@@ -65,7 +65,7 @@ fn show(args: &ShowArgs) -> anyhow::Result<ExitCode> {
         None => SimConfig::default(),
     };
     let catalogue = Catalogue::load(&args.catalogue)?;
-    let scene = Scene::load(&args.scene, &catalogue, config.world.workspace_bounds_m())?;
+    let scene = Scene::load(&args.scene, &catalogue, config.scene_area())?;
     let mut robot = SimRobot::new(config, &scene)?;
     let mut trails: PerHand<Vec<[f64; 2]>> = PerHand::default();
     let frame_s = 0.01;

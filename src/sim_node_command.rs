@@ -98,7 +98,7 @@ fn serve(args: &SimNodeArgs) -> anyhow::Result<ExitCode> {
         None => SimConfig::default(),
     };
     let catalogue = Catalogue::load(&args.catalogue)?;
-    let scene = Scene::load(&args.scene, &catalogue, config.world.workspace_bounds_m())?;
+    let scene = Scene::load(&args.scene, &catalogue, config.scene_area())?;
     let physics_dt_s = config.world.physics_dt_s;
     let robot = SimRobot::new(config, &scene)?;
     let objects = robot.object_count();

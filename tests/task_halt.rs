@@ -71,7 +71,7 @@ fn a_halt_in_the_middle_leaves_no_hand_moving() {
     let scene = Scene::load(
         &root.join("tests/missions/scenes/among_non_targets.toml"),
         &catalogue,
-        sim.world.workspace_bounds_m(),
+        sim.scene_area(),
     )
     .unwrap();
     let mut perception = PerceptionConfig::load(&root.join("configs/perception.toml")).unwrap();

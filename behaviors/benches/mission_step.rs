@@ -37,7 +37,7 @@ fn mission() -> Mission<SimRobot> {
         "[[object]]\nname = \"mug\"\nweight = \"light\"\nposition_m = [0.3, -0.2]\n",
         "bench",
         &catalogue,
-        sim.world.workspace_bounds_m(),
+        sim.scene_area(),
     )
     .unwrap();
     let mut planning = PlanningConfig::default();

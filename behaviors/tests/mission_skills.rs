@@ -26,7 +26,7 @@ fn can_scene(config: &SimConfig, weight: &str) -> Scene {
         &format!("[[object]]\nname = \"tomato_soup_can\"\nweight = \"{weight}\"\nposition_m = [0.25, 0.2]\n"),
         "can.toml",
         &catalogue,
-        config.world.workspace_bounds_m(),
+        config.scene_area(),
     )
     .unwrap()
 }

@@ -17,7 +17,7 @@ const SETTLE_FRAMES: usize = 300;
 
 fn scene(count: usize, catalogue: &Catalogue, config: &SimConfig) -> Scene {
     let text = format!("[scatter]\nseed = 7\ncount = {count}\nmin_gap_m = 0.03\n");
-    Scene::parse(&text, "bench", catalogue, config.world.workspace_bounds_m()).unwrap()
+    Scene::parse(&text, "bench", catalogue, config.scene_area()).unwrap()
 }
 
 /// Both hands sweep forward and back across the table (0.15 m/s, turning

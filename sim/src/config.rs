@@ -8,7 +8,8 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 
-use crate::SimError;
+use crate::sim_robot::hand_footprint_m;
+use crate::{SceneArea, SimError};
 
 /// Everything the simulated robot needs besides the scene.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
@@ -217,6 +218,28 @@ impl SimConfig {
         Self {
             seed,
             ..Self::default()
+        }
+    }
+
+    /// Where a scene's objects may stand: the workspace, clear of both
+    /// hands' footprints at their start poses (`hands.start_positions_m`).
+    pub fn scene_area(&self) -> SceneArea {
+        let keep_clear = self
+            .hands
+            .start_positions_m
+            .iter()
+            .zip(["left", "right"])
+            .enumerate()
+            .map(|(k, (p, hand))| {
+                (
+                    hand_footprint_m(*p),
+                    format!("the {hand} hand's start (hands.start_positions_m[{k}])"),
+                )
+            })
+            .collect();
+        SceneArea {
+            workspace_m: self.world.workspace_bounds_m(),
+            keep_clear,
         }
     }
 

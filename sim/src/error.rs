@@ -79,6 +79,27 @@ pub enum SimError {
         /// The workspace `[x_min, x_max, y_min, y_max]`.
         workspace_m: Box<[f64; 4]>,
     },
+    /// A placement puts an object where a hand starts (its footprint
+    /// overlaps a hand's at its start pose, `hands.start_positions_m`): the
+    /// hand would start inside it and throw it.
+    #[error(
+        "{path}: {field}: {name} reaches {extent_m:?} m, into {what} {keep_m:?} m; objects must stand clear of where the hands start"
+    )]
+    InHandsWay {
+        /// The scene file.
+        path: String,
+        /// Which entry.
+        field: String,
+        /// The object.
+        name: String,
+        /// Its footprint `[x_min, x_max, y_min, y_max]`.
+        extent_m: Box<[f64; 4]>,
+        /// What it reaches into, e.g. `the left hand's start
+        /// (hands.start_positions_m[0])`.
+        what: String,
+        /// That footprint `[x_min, x_max, y_min, y_max]`.
+        keep_m: Box<[f64; 4]>,
+    },
     /// Scattering could not place all objects without overlap.
     #[error(
         "{path}: scatter could place only {placed} of {wanted} objects after {attempts} attempts"

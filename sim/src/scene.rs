@@ -13,6 +13,12 @@
 //! names = ["mug", "bowl"]       # optional, default every spawnable object
 //! min_gap_m = 0.02              # optional
 //! ```
+//!
+//! Objects stand inside the workspace and, loaded against a
+//! [`SceneArea`] that keeps them (`SimConfig::scene_area`), clear of the
+//! hands' footprints at their start poses: a placed object there is an
+//! error, and the scatter keeps `min_gap_m` from them. A hand that started
+//! inside an object would throw it, off the table as often as not.
 
 use std::path::Path;
 
@@ -107,6 +113,42 @@ impl Placement {
     }
 }
 
+/// Where a scene's objects may stand: inside the workspace, and clear of
+/// the footprints in `keep_clear` (the hands' at their start poses, see
+/// [`crate::SimConfig::scene_area`]). A bare workspace converts into an
+/// area with nothing kept clear.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneArea {
+    /// The workspace `[x_min, x_max, y_min, y_max]`, m.
+    pub workspace_m: [f64; 4],
+    /// Footprints `[x_min, x_max, y_min, y_max]` (m) no object may reach
+    /// into, each with what it is (for messages).
+    pub keep_clear: Vec<([f64; 4], String)>,
+}
+
+impl From<[f64; 4]> for SceneArea {
+    fn from(workspace_m: [f64; 4]) -> Self {
+        Self {
+            workspace_m,
+            keep_clear: Vec::new(),
+        }
+    }
+}
+
+impl SceneArea {
+    /// The first kept-clear footprint that `footprint_m` comes within
+    /// `gap_m` of (boxes that touch count).
+    pub fn blocked_by(&self, footprint_m: &[f64; 4], gap_m: f64) -> Option<&([f64; 4], String)> {
+        let f = footprint_m;
+        self.keep_clear.iter().find(|(k, _)| {
+            f[0] <= k[1] + gap_m
+                && k[0] <= f[1] + gap_m
+                && f[2] <= k[3] + gap_m
+                && k[2] <= f[3] + gap_m
+        })
+    }
+}
+
 /// A loaded, checked scene.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Scene {
@@ -127,19 +169,20 @@ fn overlaps(a: &Placement, b: &Placement, gap_m: f64) -> bool {
 }
 
 impl Scene {
-    /// Reads and checks a scene file against the catalogue and workspace
-    /// `[x_min, x_max, y_min, y_max]` (m).
+    /// Reads and checks a scene file against the catalogue and the area
+    /// (a workspace `[x_min, x_max, y_min, y_max]` in m, or a
+    /// [`SceneArea`] that also keeps the hands' start clear).
     pub fn load(
         path: &Path,
         catalogue: &Catalogue,
-        workspace_m: [f64; 4],
+        area: impl Into<SceneArea>,
     ) -> Result<Self, SimError> {
         let p = path.display().to_string();
         let text = std::fs::read_to_string(path).map_err(|e| SimError::Io {
             path: p.clone(),
             message: e.to_string(),
         })?;
-        Self::parse(&text, &p, catalogue, workspace_m)
+        Self::parse(&text, &p, catalogue, area)
     }
 
     /// Parses and checks scene text; `path` names it in messages.
@@ -147,8 +190,10 @@ impl Scene {
         text: &str,
         path: &str,
         catalogue: &Catalogue,
-        workspace_m: [f64; 4],
+        area: impl Into<SceneArea>,
     ) -> Result<Self, SimError> {
+        let area = area.into();
+        let workspace_m = area.workspace_m;
         let file: SceneFile = toml::from_str(text).map_err(|e| SimError::Parse {
             path: path.to_string(),
             message: e.to_string(),
@@ -223,6 +268,16 @@ impl Scene {
                     workspace_m: Box::new(workspace_m),
                 });
             }
+            if let Some((keep, what)) = area.blocked_by(&fp, 0.0) {
+                return Err(SimError::InHandsWay {
+                    path: path.to_string(),
+                    field: format!("object[{i}].position_m"),
+                    name: placement.name,
+                    extent_m: Box::new(fp),
+                    what: what.clone(),
+                    keep_m: Box::new(*keep),
+                });
+            }
             if let Some(j) = scene
                 .placements
                 .iter()
@@ -287,6 +342,7 @@ impl Scene {
                     && fp[2] >= workspace_m[2] + s.min_gap_m
                     && fp[3] <= workspace_m[3] - s.min_gap_m;
                 if inside
+                    && area.blocked_by(&fp, s.min_gap_m).is_none()
                     && !scene
                         .placements
                         .iter()

@@ -85,10 +85,44 @@ pub fn palm_forward() -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&Vector3::y_axis(), std::f64::consts::FRAC_PI_2)
 }
 
+/// A hand's footprint `[x_min, x_max, y_min, y_max]` (m) on the table
+/// with its origin at `position_m` in the start orientation
+/// ([`palm_forward`]).
+pub fn hand_footprint_m(position_m: [f64; 3]) -> [f64; 4] {
+    let half = SkinLayout::tomm_hand().hand_half_extents_m;
+    let r = palm_forward().to_rotation_matrix();
+    let extent = |i: usize| (0..3).map(|j| r[(i, j)].abs() * half[j]).sum::<f64>();
+    let (ex, ey) = (extent(0), extent(1));
+    [
+        position_m[0] - ex,
+        position_m[0] + ex,
+        position_m[1] - ey,
+        position_m[1] + ey,
+    ]
+}
+
 impl SimRobot {
     /// A robot in `scene` with the TOMM hand layout.
+    ///
+    /// A scene object that reaches into a hand's start footprint (see
+    /// [`SimConfig::scene_area`]) is an error: the hand would start inside
+    /// it.
     pub fn new(config: SimConfig, scene: &Scene) -> Result<Self, SimError> {
         config.validate("<config>")?;
+        let area = config.scene_area();
+        for (i, p) in scene.placements.iter().enumerate() {
+            let fp = p.footprint_m();
+            if let Some((keep, what)) = area.blocked_by(&fp, 0.0) {
+                return Err(SimError::InHandsWay {
+                    path: "scene".to_string(),
+                    field: format!("placement {i}"),
+                    name: p.name.clone(),
+                    extent_m: Box::new(fp),
+                    what: what.clone(),
+                    keep_m: Box::new(*keep),
+                });
+            }
+        }
         let layout = SkinLayout::tomm_hand();
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();

@@ -38,7 +38,7 @@ fn a_steady_frame_allocates_little() {
     let scene = Scene::load(
         &configs().join("scenes/clutter_10.toml"),
         &catalogue(),
-        config.world.workspace_bounds_m(),
+        config.scene_area(),
     )
     .unwrap();
     let mut robot = SimRobot::new(config, &scene).unwrap();
@@ -61,7 +61,11 @@ fn a_steady_frame_allocates_little() {
     }
     let per_frame = (ALLOCATIONS.load(Ordering::Relaxed) - before) as f64 / frames as f64;
     eprintln!("allocations per frame (5 physics steps, 88 rays, observe_into): {per_frame:.1}");
-    assert!(per_frame < 60.0, "{per_frame} allocations per frame");
+    // 52.7 on clutter_10's first draw, 73.8 since its scatter keeps the
+    // hands' start clear (the hands now sweep into objects, and rapier's
+    // contact bookkeeping allocates per touching pair); one allocation per
+    // skin ray would add 88.
+    assert!(per_frame < 100.0, "{per_frame} allocations per frame");
     // The same with an empty table and still hands: what is left is rapier's
     // own per-step bookkeeping.
     let mut empty = SimRobot::new(SimConfig::with_seed(1), &Scene::default()).unwrap();

@@ -76,8 +76,8 @@ fn every_scene_file_under_configs_loads() {
                         .unwrap()
                         .contains("[scatter]")
             {
-                let scene = Scene::load(&path, &c, config.world.workspace_bounds_m())
-                    .unwrap_or_else(|e| panic!("{e}"));
+                let scene =
+                    Scene::load(&path, &c, config.scene_area()).unwrap_or_else(|e| panic!("{e}"));
                 SimRobot::new(config.clone(), &scene).unwrap();
                 n += 1;
             }
@@ -87,7 +87,7 @@ fn every_scene_file_under_configs_loads() {
     let clutter = Scene::load(
         &configs().join("scenes/clutter_10.toml"),
         &c,
-        config.world.workspace_bounds_m(),
+        config.scene_area(),
     )
     .unwrap();
     assert_eq!(clutter.placements.len(), 10);
@@ -98,9 +98,60 @@ fn parse_err(text: &str) -> SimError {
         text,
         "bad.toml",
         &catalogue(),
-        SimConfig::default().world.workspace_bounds_m(),
+        SimConfig::default().scene_area(),
     )
     .unwrap_err()
+}
+
+#[test]
+fn objects_stand_clear_of_where_the_hands_start() {
+    // The left hand starts at [0.05, 0.2, 0.065], 3 cm deep and 8 cm wide
+    // on the table (palm forward along +x).
+    let config = SimConfig::default();
+    let left = handsight_sim::hand_footprint_m(config.hands.start_positions_m[0]);
+    let want = [0.035, 0.065, 0.16, 0.24];
+    assert!(
+        left.iter().zip(want).all(|(a, b)| (a - b).abs() < 1e-9),
+        "{left:?}"
+    );
+    let mug_at = |x: f64| {
+        format!("[[object]]\nname = \"mug\"\nweight = \"light\"\nposition_m = [{x}, 0.2]\n")
+    };
+    let e = parse_err(&mug_at(0.08));
+    assert!(
+        matches!(e, SimError::InHandsWay { .. })
+            && e.to_string()
+                .contains("bad.toml: object[0].position_m: mug")
+            && e.to_string()
+                .contains("the left hand's start (hands.start_positions_m[0])"),
+        "{e}"
+    );
+    // 0.14 m from the hand's origin is clear of it.
+    parse_err_free(&mug_at(0.14));
+    // A scene built without the hands kept clear is refused by the robot.
+    let scene = Scene::parse(
+        &mug_at(0.08),
+        "bare.toml",
+        &catalogue(),
+        config.world.workspace_bounds_m(),
+    )
+    .unwrap();
+    let e = SimRobot::new(config, &scene).err().expect("refused");
+    assert!(
+        matches!(e, SimError::InHandsWay { .. })
+            && e.to_string().contains("scene: placement 0: mug"),
+        "{e}"
+    );
+}
+
+fn parse_err_free(text: &str) {
+    Scene::parse(
+        text,
+        "ok.toml",
+        &catalogue(),
+        SimConfig::default().scene_area(),
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
 }
 
 #[test]

@@ -12,7 +12,7 @@ fn record(seed: u64) -> Vec<String> {
     let scene = Scene::load(
         &configs().join("scenes/push_can.toml"),
         &catalogue(),
-        config.world.workspace_bounds_m(),
+        config.scene_area(),
     )
     .unwrap();
     let mut robot = SimRobot::new(config, &scene).unwrap();

@@ -14,7 +14,7 @@ fn bad_steps_and_commands_are_refused_and_frames_validate() {
     let scene = Scene::load(
         &configs().join("scenes/retrieval_demo.toml"),
         &catalogue(),
-        config.world.workspace_bounds_m(),
+        config.scene_area(),
     )
     .unwrap();
     let mut robot = SimRobot::new(config, &scene).unwrap();

@@ -171,7 +171,7 @@ pub fn run_planned(
         mission.sim.seed = plan.seed;
         let scene = random_scene(
             &mission.catalogue,
-            mission.sim.world.workspace_bounds_m(),
+            &mission.sim.scene_area(),
             mission.spec.target,
             plan.objects,
             plan.presence,

@@ -35,13 +35,7 @@ pub fn sim_config(seed: u64) -> SimConfig {
 
 /// A scene from `[[object]]` TOML text over the small workspace.
 pub fn scene(text: &str, config: &SimConfig) -> Scene {
-    Scene::parse(
-        text,
-        "test scene",
-        &catalogue(),
-        config.world.workspace_bounds_m(),
-    )
-    .unwrap()
+    Scene::parse(text, "test scene", &catalogue(), config.scene_area()).unwrap()
 }
 
 /// The class index of a catalogue name.

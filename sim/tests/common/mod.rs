@@ -18,13 +18,7 @@ pub fn catalogue() -> Catalogue {
 }
 
 pub fn scene_text(text: &str, config: &SimConfig) -> Scene {
-    Scene::parse(
-        text,
-        "test.toml",
-        &catalogue(),
-        config.world.workspace_bounds_m(),
-    )
-    .unwrap()
+    Scene::parse(text, "test.toml", &catalogue(), config.scene_area()).unwrap()
 }
 
 /// Hand orientation with fingers down and the palm facing `palm` (horizontal).
