@@ -104,23 +104,40 @@ pub fn hand_footprint_m(position_m: [f64; 3]) -> [f64; 4] {
 impl SimRobot {
     /// A robot in `scene` with the TOMM hand layout.
     ///
-    /// A scene object that reaches into a hand's start footprint (see
-    /// [`SimConfig::scene_area`]) is an error: the hand would start inside
-    /// it.
+    /// A scene object that intersects a hand at its start pose is an
+    /// error: the hand would start inside it and throw it. (Scenes loaded
+    /// against [`SimConfig::scene_area`] keep the hands' whole footprints
+    /// clear; this checks the shapes themselves.)
     pub fn new(config: SimConfig, scene: &Scene) -> Result<Self, SimError> {
         config.validate("<config>")?;
         let area = config.scene_area();
-        for (i, p) in scene.placements.iter().enumerate() {
-            let fp = p.footprint_m();
-            if let Some((keep, what)) = area.blocked_by(&fp, 0.0) {
-                return Err(SimError::InHandsWay {
-                    path: "scene".to_string(),
-                    field: format!("placement {i}"),
-                    name: p.name.clone(),
-                    extent_m: Box::new(fp),
-                    what: what.clone(),
-                    keep_m: Box::new(*keep),
-                });
+        let half = SkinLayout::tomm_hand().hand_half_extents_m;
+        let hand_shape = SharedShape::cuboid(half.x as Real, half.y as Real, half.z as Real);
+        for (k, start) in config.hands.start_positions_m.iter().enumerate() {
+            let pose = to_f32_iso(&Isometry3::from_parts(
+                Translation3::new(start[0], start[1], start[2]),
+                palm_forward(),
+            ));
+            for (i, p) in scene.placements.iter().enumerate() {
+                let shape = collision_shape(&p.shape);
+                let inside = parry3d::query::intersection_test(
+                    &pose,
+                    hand_shape.as_ref(),
+                    &p.isometry(),
+                    shape.as_ref(),
+                )
+                .unwrap_or(true);
+                if inside {
+                    let (keep, what) = &area.keep_clear[k];
+                    return Err(SimError::InHandsWay {
+                        path: "scene".to_string(),
+                        field: format!("placement {i}"),
+                        name: p.name.clone(),
+                        extent_m: Box::new(p.footprint_m()),
+                        what: what.clone(),
+                        keep_m: Box::new(*keep),
+                    });
+                }
             }
         }
         let layout = SkinLayout::tomm_hand();

@@ -281,7 +281,7 @@ impl VerificationSqueeze {
                 .dot(&self.directions[hand]);
             (ahead_m < check.min_ahead_m).then(|| {
                 format!(
-                    "{} hand's origin came within {:.3} m of the grasp centre along its closing direction (its palm is {:.3} m from the origin) before both hands touched: nothing between the palms there",
+                    "{} hand's origin closed to {:.3} m short of the grasp centre along its closing direction (under its palm's {:.3} m from the origin) before both hands touched: nothing between the palms there",
                     hand.name(),
                     ahead_m,
                     check.min_ahead_m
