@@ -18,6 +18,7 @@ mod tree_command;
 mod campaign;
 mod interrupt;
 mod mission_file;
+mod random_scene;
 mod run_command;
 mod status_line;
 mod summary_svg;

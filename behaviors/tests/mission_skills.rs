@@ -79,6 +79,31 @@ fn drive(
     t
 }
 
+/// Steps `squeeze` on `robot` until it finishes or `max_s` passes;
+/// returns the time used and each hand's peak skin cell force, N.
+fn run_squeeze(
+    robot: &mut SimRobot,
+    squeeze: &mut VerificationSqueeze,
+    max_s: f64,
+) -> (f64, PerHand<f64>) {
+    let repr = RepresentationConfig::default();
+    let mut peak_n = PerHand::new(0.0, 0.0);
+    let used = drive(robot, max_s, |obs| {
+        for hand in Hand::BOTH {
+            peak_n[hand] = f64::max(
+                peak_n[hand],
+                handsight_behaviors::skills::max_cell_force_n(&obs.hands[hand]),
+            );
+        }
+        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
+        (!squeeze.status().is_finished()).then_some(Command {
+            hands: cmd,
+            gripper_width_m: None,
+        })
+    });
+    (used, peak_n)
+}
+
 /// Pushes a can of `weight` 5 cm along +x with the left hand; returns the
 /// finished skill and how far the can moved.
 fn push_can(weight: &str) -> (PushSkill, f64) {
@@ -174,7 +199,6 @@ fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on(
     let mut robot = SimRobot::new(config, &scene).unwrap();
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
-    let repr = RepresentationConfig::default();
     let (left_q, right_q) = palms_facing_each_other();
     let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
     let obs = robot.observe().unwrap();
@@ -193,17 +217,8 @@ fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on(
         start,
     )
     .unwrap();
-    let mut peak_n: f64 = 0.0;
-    let used = drive(&mut robot, 30.0, |obs| {
-        peak_n = peak_n.max(handsight_behaviors::skills::max_cell_force_n(
-            &obs.hands.left,
-        ));
-        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
-        (!squeeze.status().is_finished()).then_some(Command {
-            hands: cmd,
-            gripper_width_m: None,
-        })
-    });
+    let (used, peak) = run_squeeze(&mut robot, &mut squeeze, 30.0);
+    let peak_n = peak.left;
     let status = squeeze.status().clone();
     eprintln!("squeeze through a box: {status:?} after {used:.2} s, peak cell {peak_n:.2} N");
     let SkillStatus::Failed(why) = status else {
@@ -223,7 +238,6 @@ fn a_squeeze_with_nothing_between_the_palms_stops_before_the_hands_press_each_ot
     let mut robot = SimRobot::new(config, &Scene::default()).unwrap();
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
-    let repr = RepresentationConfig::default();
     let (left_q, right_q) = palms_facing_each_other();
     let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
     let obs = robot.observe().unwrap();
@@ -242,19 +256,8 @@ fn a_squeeze_with_nothing_between_the_palms_stops_before_the_hands_press_each_ot
     )
     .unwrap()
     .with_centre(Point3::new(0.3, 0.0, 0.065), palm_offset_m);
-    let mut peak_n: f64 = 0.0;
-    let used = drive(&mut robot, 60.0, |obs| {
-        for hand in Hand::BOTH {
-            peak_n = peak_n.max(handsight_behaviors::skills::max_cell_force_n(
-                &obs.hands[hand],
-            ));
-        }
-        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
-        (!squeeze.status().is_finished()).then_some(Command {
-            hands: cmd,
-            gripper_width_m: None,
-        })
-    });
+    let (used, peak) = run_squeeze(&mut robot, &mut squeeze, 60.0);
+    let peak_n = peak.left.max(peak.right);
     let status = squeeze.status().clone();
     eprintln!("squeeze on nothing: {status:?} after {used:.2} s, peak cell {peak_n:.2} N");
     let SkillStatus::Failed(why) = status else {
@@ -297,13 +300,7 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
     )
     .unwrap()
     .with_centre(Point3::new(0.3, 0.0, 0.065), 0.015);
-    let used = drive(&mut robot, 30.0, |obs| {
-        let cmd = squeeze.step(obs, DT_S, &repr).unwrap();
-        (!squeeze.status().is_finished()).then_some(Command {
-            hands: cmd,
-            gripper_width_m: None,
-        })
-    });
+    let (used, _) = run_squeeze(&mut robot, &mut squeeze, 30.0);
     assert_eq!(squeeze.status(), &SkillStatus::Succeeded, "after {used} s");
     let frames = squeeze.trajectory().frames().len();
     let f = squeeze.contact_force_n();

@@ -110,8 +110,9 @@ impl SimRobot {
     /// clear; this checks the shapes themselves.)
     pub fn new(config: SimConfig, scene: &Scene) -> Result<Self, SimError> {
         config.validate("<config>")?;
+        let layout = SkinLayout::tomm_hand();
         let area = config.scene_area();
-        let half = SkinLayout::tomm_hand().hand_half_extents_m;
+        let half = layout.hand_half_extents_m;
         let hand_shape = SharedShape::cuboid(half.x as Real, half.y as Real, half.z as Real);
         for (k, start) in config.hands.start_positions_m.iter().enumerate() {
             let pose = to_f32_iso(&Isometry3::from_parts(
@@ -140,7 +141,6 @@ impl SimRobot {
                 }
             }
         }
-        let layout = SkinLayout::tomm_hand();
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         let w = &config.world;

@@ -17,7 +17,8 @@ use super::{
     MissionPlan, Shard, JOURNAL_FILE,
 };
 use crate::dataset::{RecordingSummary, Split, MIN_TOUCH_FRAMES};
-use crate::mission_file::{random_scene, LoadedMission, TargetPresence};
+use crate::mission_file::{LoadedMission, TargetPresence};
+use crate::random_scene::random_scene;
 use crate::run_command::{run_sim, write_outputs, HarvestTarget, RunHooks};
 
 /// Arguments of `handsight campaign`.
