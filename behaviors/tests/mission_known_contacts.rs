@@ -51,6 +51,7 @@ fn push(object: usize, weight: WeightClass, confidence: f64) -> PushRecord {
     PushRecord {
         start_m: Vector3::new(0.15, -0.15, 0.06),
         direction: Vector3::x(),
+        surface_normal: None,
         posteriors: vec![p; 3],
         vote: Vote {
             object: vote(object),

@@ -8,7 +8,7 @@ use handsight_perception::{
 };
 use handsight_planning::{ObjectId, PushPlan, RepushPlanner};
 use handsight_robot::Hand;
-use nalgebra::{Point3, Vector3};
+use nalgebra::{Point3, Unit, Vector3};
 
 use super::MissionError;
 
@@ -19,10 +19,28 @@ pub struct PushRecord {
     pub start_m: Vector3<f64>,
     /// Push direction (unit, world; zero for verification).
     pub direction: Vector3<f64>,
+    /// Into the object from the skin that touched it as the push ended:
+    /// the mean outward normal of the hand's contacting cells, in the
+    /// table plane (unit, world; `None` when no cell touched at the end,
+    /// and for verification). A hand pushing with its palm at an angle
+    /// to the push direction meets the object along this normal, not
+    /// along the push.
+    pub surface_normal: Option<Vector3<f64>>,
     /// The windows' posteriors.
     pub posteriors: Vec<Posterior>,
     /// The majority vote.
     pub vote: Vote,
+}
+
+impl PushRecord {
+    /// Into the object, for estimating where its centre lies from the
+    /// push's contact points: the touching skin's normal when the push
+    /// recorded one, else the push direction; `None` for a squeeze.
+    pub fn into_object(&self) -> Option<Unit<Vector3<f64>>> {
+        self.surface_normal
+            .or(Some(self.direction))
+            .and_then(|v| Unit::try_new(v, 1e-9))
+    }
 }
 
 /// A belief about a contact: a label with its confidences.
@@ -113,8 +131,8 @@ impl ContactState {
 
     /// Where the object's centre is estimated to be now (world, m): the
     /// mean of the last `recent` contact points, moved
-    /// `assumed_object_radius_m` into the object along the last push (one
-    /// hand feels one side), or their plain mean once the verification
+    /// `assumed_object_radius_m` into the object along the last push's
+    /// [`PushRecord::into_object`] (one hand feels one side), or their plain mean once the verification
     /// squeeze touched both sides; clamped into the map's `[min, max]` in
     /// the table plane (an object never stands off the table).
     pub fn centre_estimate_m(
@@ -125,10 +143,10 @@ impl ContactState {
         let k = self.points_m.len().min(CENTRE_POINTS);
         let recent = &self.points_m[self.points_m.len() - k..];
         let mean = self.recent_mean_m(CENTRE_POINTS)?;
-        let mut c = match (&self.verification, self.pushes.last()) {
-            (None, Some(last)) if last.direction.norm() > 1e-9 => {
-                let normal = nalgebra::Unit::new_normalize(-last.direction);
-                handsight_planning::estimate_object_centre(recent, &normal, push).unwrap_or(mean)
+        let into = self.pushes.last().and_then(PushRecord::into_object);
+        let mut c = match (&self.verification, into) {
+            (None, Some(into)) => {
+                handsight_planning::estimate_object_centre(recent, &-into, push).unwrap_or(mean)
             }
             _ => mean,
         };
@@ -297,9 +315,35 @@ mod tests {
         PushRecord {
             start_m: Vector3::zeros(),
             direction: Vector3::x(),
+            surface_normal: None,
             posteriors,
             vote,
         }
+    }
+
+    #[test]
+    fn the_centre_lies_along_the_touching_skin_normal_not_along_an_oblique_push() {
+        // The palm (facing +x) pushed along (0.6, 0.8): the object touches
+        // it at x = 0.30, so its centre is 4 cm further along +x.
+        let points: Vec<_> = (0..10)
+            .map(|k| Point3::new(0.30, 0.01 * k as f64 / 9.0, 0.05))
+            .collect();
+        let mut c = ContactState::new(0, Hand::Right, points);
+        let mut push = record(3, 0, 0, 0.6);
+        push.direction = Vector3::new(0.6, 0.8, 0.0);
+        c.pushes.push(push.clone());
+        let cfg = handsight_planning::PushConfig::default();
+        let bounds = [[0.0, -1.0], [1.0, 1.0]];
+        let along_push = c.centre_estimate_m(&cfg, bounds).unwrap();
+        assert!((along_push - Point3::new(0.324, 0.037, 0.05)).norm() < 1e-9);
+        push.surface_normal = Some(Vector3::x());
+        c.pushes[0] = push;
+        let along_normal = c.centre_estimate_m(&cfg, bounds).unwrap();
+        assert!((along_normal - Point3::new(0.34, 0.005, 0.05)).norm() < 1e-9);
+        // A squeeze has neither: its records give no direction.
+        let mut squeeze = record(3, 0, 0, 0.6);
+        squeeze.direction = Vector3::zeros();
+        assert_eq!(squeeze.into_object(), None);
     }
 
     #[test]

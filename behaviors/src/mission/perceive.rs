@@ -4,7 +4,7 @@
 use handsight_perception::{detect_contacts, ContactSet, PerceptionConfig};
 use handsight_planning::{HandSweep, ProximityRay, TactileFrame};
 use handsight_robot::HandObservation;
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::MissionError;
 use crate::skills::planner_pose;
@@ -74,6 +74,32 @@ pub fn without_other_hand(
         }
     }
     out
+}
+
+/// Into the object `contacts` touch, from `hand`'s skin: the mean outward
+/// normal of the contacting cells (world frame), projected onto the table
+/// plane and made unit. `None` without contacts, or when their mean
+/// normal's horizontal part is under `min_horizontal` (the object lies
+/// under or over the hand).
+pub fn contact_surface_normal(
+    hand: &HandObservation,
+    contacts: &ContactSet,
+    min_horizontal: f64,
+) -> Option<Vector3<f64>> {
+    let rotation = hand.pose.to_isometry().rotation;
+    let normals: Vec<Vector3<f64>> = contacts
+        .cells
+        .iter()
+        .filter_map(|&k| hand.skin.cells.get(k))
+        .map(|cell| rotation * cell.normal_in_hand())
+        .collect();
+    if normals.is_empty() {
+        return None;
+    }
+    let mean = normals.iter().sum::<Vector3<f64>>() / normals.len() as f64;
+    let flat = Vector3::new(mean.x, mean.y, 0.0);
+    let length = flat.norm();
+    (length >= min_horizontal && length > 0.0).then(|| flat / length)
 }
 
 /// The map's view of one hand this cycle: its contacts, one proximity ray
@@ -180,5 +206,37 @@ mod tests {
         let cell = pose * hand.skin.cells[28].pose_in_hand;
         let expected = cell.translation.vector + cell.rotation * Vector3::z() * 0.0105;
         assert!((near.points_m[1] - expected).norm() < 1e-9);
+    }
+
+    #[test]
+    fn the_surface_normal_is_the_touching_cells_outward_normal_in_the_table_plane() {
+        use handsight_robot::{SkinFrame, SkinLayout};
+        // Fingers down, palm facing +x, then turned 30 degrees about z: the
+        // palm faces (cos 30, sin 30, 0).
+        let yaw = 30f64.to_radians();
+        let hand = HandObservation {
+            pose: EePose {
+                position_m: Vector3::new(0.3, 0.0, 0.1),
+                orientation: UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw)
+                    * UnitQuaternion::from_axis_angle(
+                        &Vector3::y_axis(),
+                        std::f64::consts::FRAC_PI_2,
+                    ),
+            },
+            skin: SkinFrame::idle(&SkinLayout::tomm_hand()),
+            ..HandObservation::default()
+        };
+        let set = |cells: Vec<usize>| ContactSet {
+            points_m: vec![Vector3::zeros(); cells.len()],
+            cells,
+        };
+        let palm = contact_surface_normal(&hand, &set(vec![4, 5]), 0.2).unwrap();
+        assert!(
+            (palm - Vector3::new(yaw.cos(), yaw.sin(), 0.0)).norm() < 1e-9,
+            "{palm}"
+        );
+        // A palm cell and a back cell: no side to speak of.
+        assert_eq!(contact_surface_normal(&hand, &set(vec![5, 28]), 0.2), None);
+        assert_eq!(contact_surface_normal(&hand, &set(vec![]), 0.2), None);
     }
 }

@@ -7,6 +7,7 @@ use handsight_perception::{contact_onset, PushClassification, VoteOutcome};
 use handsight_robot::{Command, Hand, HandCommand, Twist};
 use nalgebra::Point3;
 
+use super::perceive::contact_surface_normal;
 use super::sweep::sweep;
 use super::world::{ArmSlot, ArmTaskKind, BimanualKind};
 use super::{BeliefEvent, BeliefStage, MissionClassifier, MissionError, MissionWorld, PushRecord};
@@ -73,6 +74,7 @@ fn step_bimanual<R>(
                             &trajectory,
                             nalgebra::Vector3::zeros(),
                             nalgebra::Vector3::zeros(),
+                            None,
                             robot,
                             classifier,
                         )?;
@@ -227,6 +229,11 @@ fn step_arm<R>(
                         .collect();
                     let start = push.start_m().unwrap_or_default();
                     let direction = push.direction().into_inner();
+                    let surface = contact_surface_normal(
+                        &w.observation.hands[hand],
+                        &w.contact_sets[hand],
+                        w.spec.planning.push.min_horizontal_fraction,
+                    );
                     let trajectory = match status {
                         SkillStatus::Succeeded => Some(push.trajectory().clone()),
                         _ => None,
@@ -245,6 +252,7 @@ fn step_arm<R>(
                             &t,
                             start,
                             direction,
+                            surface,
                             robot,
                             classifier,
                         )?;
@@ -269,6 +277,7 @@ fn classify<R>(
     trajectory: &crate::skills::Trajectory,
     start_m: nalgebra::Vector3<f64>,
     direction: nalgebra::Vector3<f64>,
+    surface_normal: Option<nalgebra::Vector3<f64>>,
     robot: &R,
     classifier: &mut MissionClassifier<R>,
 ) -> Result<Result<(), String>, MissionError> {
@@ -296,6 +305,7 @@ fn classify<R>(
     let record = PushRecord {
         start_m,
         direction,
+        surface_normal,
         posteriors,
         vote,
     };

@@ -2,7 +2,7 @@
 
 use handsight_planning::{estimate_object_centre, RepushOutcome, RepushPlan};
 use handsight_robot::EePose;
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion};
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
 use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
 use crate::skills::{PathFollower, SkillsConfig};
@@ -95,7 +95,10 @@ impl StatefulAction for Repush {
             ));
             return Ok(NodeStatus::Failure);
         };
-        let normal = Unit::new_normalize(-last.direction);
+        let Some(into) = last.into_object() else {
+            return Ok(NodeStatus::Failure);
+        };
+        let normal = -into;
         let k = c.points_m.len().min(200);
         let Ok(centre) =
             estimate_object_centre(&c.points_m[c.points_m.len() - k..], &normal, &planning.push)

@@ -6,9 +6,9 @@ use handsight_planning::{synthesize_bimanual_grasp, GraspSynthesis, ObjectId};
 use handsight_robot::PerHand;
 
 use handsight_planning::{estimate_object_centre, PushConfig};
-use nalgebra::{Point3, Unit};
+use nalgebra::Point3;
 
-use crate::mission::{BimanualKind, BimanualTask, ContactState, MissionHandle};
+use crate::mission::{BimanualKind, BimanualTask, ContactState, MissionHandle, PushRecord};
 use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -20,16 +20,16 @@ pub const GRASP_CLOUD_POINTS: usize = 300;
 
 /// The contact as it lies now: the last push's final contact points (the
 /// object moved during the push), mirrored through the centre estimated
-/// from them (one hand saw one side; the object is taken as
-/// point-symmetric), so that the grasp's centre and axis come out right.
+/// from them along the touching skin's normal ([`PushRecord::into_object`];
+/// one hand saw one side; the object is taken as point-symmetric), so that
+/// the grasp's centre and axis come out right.
 fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
     let k = c.points_m.len().min(GRASP_CLOUD_POINTS);
     let recent = &c.points_m[c.points_m.len() - k..];
-    let Some(last) = c.pushes.last() else {
+    let Some(into) = c.pushes.last().and_then(PushRecord::into_object) else {
         return recent.to_vec();
     };
-    let normal = Unit::new_normalize(-last.direction);
-    let Ok(centre) = estimate_object_centre(recent, &normal, push) else {
+    let Ok(centre) = estimate_object_centre(recent, &-into, push) else {
         return recent.to_vec();
     };
     let mut cloud = recent.to_vec();
