@@ -15,7 +15,7 @@ use std::time::Instant;
 use anyhow::{anyhow, bail, Context};
 use clap::{Args, ValueEnum};
 use handsight_behaviors::mission::{
-    CycleRecord, Mission, MissionClassifier, MissionOutcome, MissionReport,
+    CycleRecord, GraspStart, Mission, MissionClassifier, MissionOutcome, MissionReport,
 };
 use handsight_bridge::ros2::Ros2Robot;
 use handsight_perception::{CalibratedClassifier, LearnedClassifier};
@@ -266,11 +266,17 @@ pub fn run_sim(
     // The world when each contact was first classified: the calibrated
     // classifier drew its truth then, and pushes move objects.
     let mut contact_worlds: BTreeMap<u32, GroundTruth> = BTreeMap::new();
+    // The world as each verification grasp was planned, to score where
+    // the grasp put the object.
+    let mut grasp_worlds: Vec<(GraspStart, GroundTruth)> = Vec::new();
     let wall_s = drive(&mut mission, hooks, |m| {
         for b in &m.cycle().beliefs {
             contact_worlds
                 .entry(b.contact_id)
                 .or_insert_with(|| m.robot().ground_truth());
+        }
+        for g in &m.cycle().grasps_started {
+            grasp_worlds.push((*g, m.robot().ground_truth()));
         }
         match harvest.as_mut() {
             Some(h) => h.observe(m),
@@ -287,6 +293,7 @@ pub fn run_sim(
         &start,
         &end,
         &contact_worlds,
+        &grasp_worlds,
         loaded.spec.target,
     );
     settle(&mut mission)?;

@@ -6,7 +6,8 @@
 use std::collections::BTreeMap;
 
 use handsight_behaviors::mission::{
-    ClassName, GroundTruthScore, MissionOutcome, MissionReport, TruthSource,
+    ClassName, GraspCentreError, GraspStart, GroundTruthScore, MissionOutcome, MissionReport,
+    TruthSource,
 };
 use handsight_perception::{Label, WeightClass, NEGATIVE_OBJECT};
 use handsight_sim::{Catalogue, GroundTruth, ObjectShape, SimRobot};
@@ -104,8 +105,41 @@ impl SimTruth {
         }
     }
 
+    /// Each verification grasp's centre against the world as the grasp was
+    /// planned: the distance in the table plane to the nearest object's
+    /// centre (objects fallen below the table left out). None without an
+    /// object on the table.
+    pub fn grasp_centre_errors(
+        &self,
+        grasps: &[(GraspStart, GroundTruth)],
+    ) -> Vec<GraspCentreError> {
+        grasps
+            .iter()
+            .filter_map(|(g, world)| {
+                let [x, y, _] = g.centre_m;
+                let (i, d) = world
+                    .objects
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, o)| o.pose.translation.z >= 0.0)
+                    .map(|(i, o)| {
+                        let t = o.pose.translation.vector;
+                        (i, (t.x - x).hypot(t.y - y))
+                    })
+                    .min_by(|a, b| a.1.total_cmp(&b.1))?;
+                Some(GraspCentreError {
+                    contact_id: g.contact_id,
+                    centre_m: g.centre_m,
+                    distance_m: d,
+                    nearest: self.class_name(self.label_of(world, i)),
+                })
+            })
+            .collect()
+    }
+
     /// Fills `report.ground_truth` from the world at the start, when each
-    /// contact was first classified (`contact_worlds`) and now, and
+    /// contact was first classified (`contact_worlds`), as each
+    /// verification grasp was planned (`grasps`) and now, and
     /// turns a `retrieved` whose lifted object is not the target into
     /// `wrong_object` (and one where nothing rose into `aborted`, saying so).
     pub fn score(
@@ -114,6 +148,7 @@ impl SimTruth {
         start: &GroundTruth,
         end: &GroundTruth,
         contact_worlds: &BTreeMap<u32, GroundTruth>,
+        grasps: &[(GraspStart, GroundTruth)],
         target: Label,
     ) {
         let target_present = (0..start.objects.len()).any(|i| self.label_of(start, i) == target);
@@ -201,6 +236,7 @@ impl SimTruth {
             contacts,
             single_hand_correct,
             verification_correct,
+            grasp_centre_errors: self.grasp_centre_errors(grasps),
         });
     }
 }
@@ -248,6 +284,47 @@ fn distance_outside(shape: &ObjectShape, p: Vector3<f64>) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn grasp_centres_are_scored_against_the_nearest_object_on_the_table() {
+        use handsight_sim::{ObjectTruth, WeightClass as SimWeight};
+        use nalgebra::Isometry3;
+        let truth = SimTruth {
+            class_names: vec!["tomato_soup_can".into(), "mug".into()],
+            shapes: vec![ObjectShape::Sphere { radius_m: 0.03 }; 3],
+        };
+        let object = |name: &str, x: f64, y: f64, z: f64| ObjectTruth {
+            name: name.into(),
+            weight: SimWeight::Light,
+            mass_kg: 0.1,
+            pose: Isometry3::translation(x, y, z),
+        };
+        let world = GroundTruth {
+            objects: vec![
+                object("tomato_soup_can", 0.30, 0.10, 0.05),
+                object("mug", 0.40, 0.00, 0.04),
+                // Fallen off the table, below the grasp in the plane.
+                object("mug", 0.30, 0.00, -5.0),
+            ],
+            ..GroundTruth::default()
+        };
+        let grasp = |x: f64, y: f64| GraspStart {
+            contact_id: 3,
+            centre_m: [x, y, 0.09],
+        };
+        let errors = truth.grasp_centre_errors(&[
+            (grasp(0.30, 0.02), world.clone()),
+            (grasp(0.37, 0.04), world.clone()),
+            (grasp(0.30, 0.0), GroundTruth::default()),
+        ]);
+        assert_eq!(errors.len(), 2, "no object, no error: {errors:?}");
+        assert!((errors[0].distance_m - 0.08).abs() < 1e-12);
+        assert_eq!(errors[0].nearest.object, "tomato_soup_can");
+        assert_eq!(errors[0].contact_id, 3);
+        assert!((errors[1].distance_m - 0.05).abs() < 1e-12);
+        assert_eq!(errors[1].nearest.object, "mug");
+        assert_eq!(errors[1].nearest.weight, "light");
+    }
 
     #[test]
     fn distances_to_shapes() {

@@ -147,7 +147,19 @@ pub struct CampaignSummary {
     pub sim_time_total_s: f64,
     /// Wall time of all missions, s (summed over workers).
     pub wall_time_total_s: f64,
+    /// How far each verification grasp's centre lay from the nearest
+    /// object's true centre in the table plane as it was planned, m.
+    #[serde(default)]
+    pub grasp_centre_error_m: Spread,
+    /// Of those grasps, how many were centred within
+    /// [`GRASP_CENTRE_NEAR_M`] of an object.
+    #[serde(default)]
+    pub grasp_centres_near: usize,
 }
+
+/// A verification grasp centred this near an object's true centre is
+/// counted as on it, m (a hand's palm offset).
+pub const GRASP_CENTRE_NEAR_M: f64 = 0.02;
 
 /// A failure's cause: for aborted missions the reason up to its first
 /// number, `(` or `[`, without the hand; the outcome otherwise.
@@ -188,6 +200,16 @@ impl CampaignSummary {
         let mut coverage = Vec::new();
         let mut pushes_total = 0usize;
         let mut contacts_total = 0usize;
+        let grasp_errors: Vec<f64> = reports
+            .iter()
+            .filter_map(|r| r.ground_truth.as_ref())
+            .flat_map(|g| g.grasp_centre_errors.iter().map(|e| e.distance_m))
+            .collect();
+        s.grasp_centre_error_m = Spread::of(&grasp_errors);
+        s.grasp_centres_near = grasp_errors
+            .iter()
+            .filter(|&&d| d <= GRASP_CENTRE_NEAR_M)
+            .count();
         for r in reports {
             *s.outcomes.entry(r.outcome.to_string()).or_default() += 1;
             s.sim_time_total_s += r.sim_time_s;
@@ -333,6 +355,7 @@ pub(crate) mod fixtures {
             taken_as_target: verification.is_some(),
             belief,
             verification,
+            grasp_centres_m: Vec::new(),
         }
     }
 
@@ -397,6 +420,7 @@ pub(crate) mod fixtures {
                 contacts: truths,
                 single_hand_correct: None,
                 verification_correct: None,
+                grasp_centre_errors: Vec::new(),
             }),
         }
     }
@@ -406,10 +430,11 @@ pub(crate) mod fixtures {
 mod tests {
     use super::fixtures::*;
     use super::*;
+    use handsight_behaviors::mission::GraspCentreError;
 
     #[test]
     fn figures_of_hand_made_reports() {
-        let reports = vec![
+        let mut reports = vec![
             // Retrieved after a single-hand weight error that verification fixed.
             report(
                 MissionOutcome::Retrieved,
@@ -457,7 +482,21 @@ mod tests {
             report(MissionOutcome::NotFound, false, vec![], vec![], 310.0, 0.97),
             report(MissionOutcome::Aborted, true, vec![], vec![], 600.0, 0.9),
         ];
+        let grasp = |distance_m: f64| GraspCentreError {
+            contact_id: 1,
+            centre_m: [0.3, 0.1, 0.09],
+            distance_m,
+            nearest: name("mug", "light"),
+        };
+        for (r, errors) in reports.iter_mut().zip([vec![0.01], vec![0.05, 0.03]]) {
+            if let Some(g) = r.ground_truth.as_mut() {
+                g.grasp_centre_errors = errors.into_iter().map(grasp).collect();
+            }
+        }
         let s = CampaignSummary::of(&reports, 1);
+        assert_eq!(s.grasp_centre_error_m.n, 3);
+        assert_eq!(s.grasp_centre_error_m.median, Some(0.03));
+        assert_eq!(s.grasp_centres_near, 1);
         assert_eq!((s.runs, s.errors), (5, 1));
         assert_eq!((s.target_present, s.target_absent), (3, 2));
         assert_eq!(s.success_rate_present, Some(2.0 / 3.0));

@@ -99,6 +99,7 @@ fn cycle_record(i: usize, obs: Observation, config: &PerceptionConfig) -> CycleR
             Vec::new()
         },
         beliefs: Vec::new(),
+        grasps_started: Vec::new(),
         map: i.is_multiple_of(50).then(|| MapSnapshot {
             voxel_size_m: 0.02,
             origin_m: [0.0, -0.5, 0.0],

@@ -95,6 +95,9 @@ pub struct ContactState {
     pub encounter_m: Vec<Point3<f64>>,
     /// How often the bimanual verification was started on it.
     pub verification_attempts: u32,
+    /// The centre of each verification grasp planned for it, in order
+    /// (world, m).
+    pub grasp_centres_m: Vec<Point3<f64>>,
     /// Whether the end-of-search revisit has already taken it up.
     pub revisited: bool,
     /// How often a sweep met it again and took it up (undecided).
@@ -124,6 +127,7 @@ impl ContactState {
             map_object: None,
             marks: Vec::new(),
             verification_attempts: 0,
+            grasp_centres_m: Vec::new(),
             revisited: false,
             taken_up: 0,
         }

@@ -68,6 +68,16 @@ pub struct BeliefEvent {
     pub combined_confidence: f64,
 }
 
+/// A verification grasp the hands set out for: the contact and the
+/// grasp's centre (world, m), where the planner put the object.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GraspStart {
+    /// The contact (object candidate) verified.
+    pub contact_id: u32,
+    /// The grasp axis's centre, m.
+    pub centre_m: [f64; 3],
+}
+
 /// Everything one cycle produced. The runtime overwrites it every cycle;
 /// recorders copy what they need.
 #[derive(Clone, Debug)]
@@ -86,6 +96,8 @@ pub struct CycleRecord {
     pub transitions: Vec<TransitionRecord>,
     /// Classifications finished this cycle.
     pub beliefs: Vec<BeliefEvent>,
+    /// Verification grasps planned this cycle.
+    pub grasps_started: Vec<GraspStart>,
     /// The voxel map, every `map_period_cycles` cycles (and the last one).
     pub map: Option<MapSnapshot>,
     /// Phase after this cycle.

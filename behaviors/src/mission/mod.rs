@@ -26,12 +26,12 @@ mod world;
 
 pub use classifier::{MissionClassifier, TruthSource, TRUTH_RADIUS_M};
 pub use contact_state::{belief_posterior, Belief, ContactState, PushRecord, MAX_CONTACT_POINTS};
-pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, MissionPhase};
+pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, GraspStart, MissionPhase};
 pub use error::MissionError;
 pub use known_contacts::Recognised;
 pub use report::{
-    ClassName, ContactReport, GroundTruthScore, Identification, LabelConfidence, MissionOutcome,
-    MissionReport, PerArm, PushReport,
+    ClassName, ContactReport, GraspCentreError, GroundTruthScore, Identification, LabelConfidence,
+    MissionOutcome, MissionReport, PerArm, PushReport,
 };
 pub use report_builder::{class_name, policy_name};
 pub use runtime::Mission;

@@ -100,6 +100,25 @@ pub struct ContactReport {
     pub taken_as_target: bool,
     /// Verification's decision, if it was verified.
     pub verification: Option<LabelConfidence>,
+    /// The centre of each verification grasp planned for it, in order
+    /// (world, m).
+    #[serde(default)]
+    pub grasp_centres_m: Vec<[f64; 3]>,
+}
+
+/// How far a verification grasp's centre lay from the nearest object's
+/// true centre, in the table plane, as the grasp was planned (simulator
+/// only).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GraspCentreError {
+    /// The contact verified.
+    pub contact_id: u32,
+    /// The grasp's centre, m.
+    pub centre_m: [f64; 3],
+    /// Distance to the nearest object's centre in the table plane, m.
+    pub distance_m: f64,
+    /// That object's class.
+    pub nearest: ClassName,
 }
 
 /// A value per arm.
@@ -124,6 +143,10 @@ pub struct GroundTruthScore {
     pub single_hand_correct: Option<[bool; 2]>,
     /// Verification decision of the identified contact was right (object, weight).
     pub verification_correct: Option<[bool; 2]>,
+    /// Each verification grasp's centre against the objects where they
+    /// stood as it was planned, in the order planned.
+    #[serde(default)]
+    pub grasp_centre_errors: Vec<GraspCentreError>,
 }
 
 /// The whole `report.json`.

@@ -129,6 +129,7 @@ impl<R: Robot> Mission<R> {
             contacts: Vec::new(),
             outcome: None,
             beliefs: Vec::new(),
+            grasps_started: Vec::new(),
             grip_force_n: PerHand::default(),
             identified: None,
             lift: (0.0, 0.0),
@@ -178,6 +179,7 @@ impl<R: Robot> Mission<R> {
             skin_wrenches: PerHand::default(),
             transitions: Vec::new(),
             beliefs: Vec::new(),
+            grasps_started: Vec::new(),
             map: None,
             phase: MissionPhase::Exploring,
             coverage: PerHand::default(),
@@ -217,6 +219,7 @@ impl<R: Robot> Mission<R> {
         }
         self.record.transitions.clear();
         self.record.beliefs.clear();
+        self.record.grasps_started.clear();
         self.record.map = None;
         if let Some(reason) = self.interrupt.take() {
             return self.abort(reason);
@@ -266,6 +269,7 @@ impl<R: Robot> Mission<R> {
         let mut w = handle.lock();
         let command = step_skills(&mut w, dt_s, &self.robot, &mut self.classifier)?;
         self.record.beliefs = std::mem::take(&mut w.beliefs);
+        self.record.grasps_started = std::mem::take(&mut w.grasps_started);
         self.record.pushes = w.contacts.iter().map(|c| c.pushes.len() as u32).sum();
         self.record.phase = phase_of(&w);
         let map_due = self

@@ -11,7 +11,7 @@ use handsight_planning::{Arm, BimanualSearch, VoxelMap};
 use handsight_robot::{Hand, Observation, PerHand};
 use nalgebra::{Point3, Vector3};
 
-use super::{BeliefEvent, ContactState, MissionOutcome, MissionSpec};
+use super::{BeliefEvent, ContactState, GraspStart, MissionOutcome, MissionSpec};
 use crate::skills::{GraspLiftHold, PathFollower, PushSkill, VerificationSqueeze};
 
 /// What one arm's task is.
@@ -135,6 +135,8 @@ pub struct MissionWorld {
     pub outcome: Option<(MissionOutcome, String)>,
     /// Classifications finished this cycle.
     pub beliefs: Vec<BeliefEvent>,
+    /// Verification grasps planned this cycle.
+    pub grasps_started: Vec<GraspStart>,
     /// Allocated grip force per hand, N.
     pub grip_force_n: PerHand<f64>,
     /// The contact taken for the target, once verification began.

@@ -8,7 +8,9 @@ use handsight_robot::PerHand;
 use handsight_planning::{estimate_object_centre, PushConfig};
 use nalgebra::Point3;
 
-use crate::mission::{BimanualKind, BimanualTask, ContactState, MissionHandle, PushRecord};
+use crate::mission::{
+    BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle, PushRecord,
+};
 use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -145,7 +147,17 @@ impl StatefulAction for VerifyBimanual {
             c.verification_attempts += 1;
         }
         let grasp = match synthesis {
-            GraspSynthesis::Feasible(grasp) => grasp,
+            GraspSynthesis::Feasible(grasp) => {
+                let centre = grasp.centre_m;
+                if let Some(c) = w.contact_mut(id) {
+                    c.grasp_centres_m.push(centre);
+                }
+                w.grasps_started.push(GraspStart {
+                    contact_id: id,
+                    centre_m: [centre.x, centre.y, centre.z],
+                });
+                grasp
+            }
             GraspSynthesis::Infeasible(why) => {
                 let centre = cloud_centre(&cloud);
                 let near: Vec<_> = regions
