@@ -19,14 +19,17 @@ fn low_confidence_leads_to_repushes_never_more_than_three() {
         assert!(c.pushes.iter().all(|p| p.decision.object_confidence < 0.9));
         assert!(!c.taken_as_target, "contact {}", c.id);
     }
-    // The first contact (the can, met in open space) re-pushes to the limit,
-    // each re-push from a new place around the object. A re-push whose
-    // contact lasted less than one window (100 frames from the contact
-    // onset, where windows start) gives no vote and so no push record, but
-    // it used up one of the three (here: 3 records, 4 with
-    // windows from the push's first frame, before 2026-12-15).
+    // The first contact (the can, met in open space) re-pushes, each
+    // re-push from a new place around the object. A re-push whose contact
+    // lasted less than one window (100 frames from the contact onset,
+    // where windows start) gives no vote and so no push record, but it
+    // used up one of the three: here 2 records (the first push and one
+    // re-push; the other two re-pushes touched the can for 0.8 s each),
+    // 3 before the contact centres of 2026-12-22 (pressed cells' points
+    // on the skin, each push's own side), 4 with windows from the push's
+    // first frame (before 2026-12-15).
     let first = &r.contacts[0];
-    assert!((3..=4).contains(&first.pushes.len()), "{:?}", first.pushes);
+    assert!((2..=4).contains(&first.pushes.len()), "{:?}", first.pushes);
     let start = first.pushes[0].start_m;
     assert!(first.pushes[1..].iter().all(|p| {
         let d: f64 = (0..3).map(|k| (p.start_m[k] - start[k]).powi(2)).sum();

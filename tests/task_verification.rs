@@ -12,11 +12,16 @@ fn verification_catches_a_single_hand_error() {
     let r = &run.report;
     assert_ne!(r.outcome, MissionOutcome::Retrieved, "{}", r.reason);
     assert_ne!(r.outcome, MissionOutcome::WrongObject, "{}", r.reason);
+    // The decoy is taken for the target, maybe more than once: a
+    // verification that ends before classifying (a hand touched something
+    // on its way, the palms closed on nothing) leaves it undecided, and a
+    // sweep meeting it again takes it up as a new contact. The one
+    // verification classified is the one to check.
     let decoy = r
         .contacts
         .iter()
-        .find(|c| c.taken_as_target)
-        .unwrap_or_else(|| panic!("the decoy was taken for the target: {:?}", r.contacts));
+        .find(|c| c.taken_as_target && c.verification.is_some())
+        .unwrap_or_else(|| panic!("the decoy taken for the target verified: {:?}", r.contacts));
     assert_eq!(decoy.belief.label.object, "tomato_soup_can");
     let v = decoy.verification.as_ref().expect("verified");
     assert_eq!(v.label.object, "master_chef_can");

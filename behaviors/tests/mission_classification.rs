@@ -58,6 +58,22 @@ fn low_confidence_pushes_lead_to_re_pushes_never_more_than_three_per_contact() {
     // nothing is taken for the target.
     assert!(report.contacts.iter().all(|c| !c.taken_as_target));
     assert_ne!(report.outcome, MissionOutcome::Retrieved);
+    // Each push recorded the normal and the points of the skin that
+    // touched the can (the last felt while in contact: a push ends backed
+    // off the object), and the contact's centre estimate lies on the can.
+    let touched: Vec<bool> = {
+        let w = m.world().lock();
+        w.contacts
+            .iter()
+            .flat_map(|c| c.pushes.iter().map(|p| p.surface_normal.is_some()))
+            .collect()
+    };
+    assert!(touched.iter().all(|&t| t), "{touched:?}");
+    let can = m.robot().ground_truth().objects[0].pose.translation.vector;
+    let centre = report.contacts[0].centre_m;
+    let off_m = (centre[0] - can.x).hypot(centre[1] - can.y);
+    eprintln!("centre {centre:?}, can at {can:?}: {off_m:.4} m off");
+    assert!(off_m < 0.02, "{off_m}");
 }
 
 #[test]

@@ -2,14 +2,18 @@
 //!
 //! A cell is in contact when its total force exceeds `force_threshold_n` or
 //! its raw proximity exceeds `proximity_threshold` (cells whose data did not
-//! arrive never are). Its contact point is its point in the tactile point
-//! cloud (the cell centre displaced by `rho` along the normal, in the world).
+//! arrive never are). A pressed cell's contact point is its centre on the
+//! skin (the object presses it there; its proximity ray can miss an edge or
+//! a curved side and read nothing, which the tactile point cloud displaces
+//! to `max_distance_m`, 3 cm out in the air). A cell in contact by
+//! proximity alone has its point in the tactile point cloud (the cell
+//! centre displaced by `rho` along the normal, in the world: a few mm).
 //! An object is encountered when more than `encounter_cells` cells are in
 //! contact. Cells whose contact point lies below `min_contact_height_m` feel
 //! the table, not an object, and are left out.
 
 use handsight_robot::{HandObservation, CELLS_PER_HAND};
-use nalgebra::{Unit, Vector3};
+use nalgebra::{Point3, Unit, Vector3};
 
 use crate::tactile_point_cloud::{hand_points, point_position_m};
 use crate::{ContactConfig, PerceptionError, RepresentationConfig};
@@ -45,13 +49,17 @@ pub fn detect_contacts(
     representation: &RepresentationConfig,
 ) -> Result<ContactSet, PerceptionError> {
     let points = hand_points(hand, representation)?;
+    let world_from_hand = hand.pose.to_isometry();
     let mut set = ContactSet::default();
     for (k, cell) in hand.skin.cells.iter().enumerate().take(CELLS_PER_HAND) {
-        let touching = cell.valid
-            && (cell.total_force_n() > contact.force_threshold_n
-                || cell.proximity_raw > contact.proximity_threshold);
+        let pressed = cell.total_force_n() > contact.force_threshold_n;
+        let touching = cell.valid && (pressed || cell.proximity_raw > contact.proximity_threshold);
         if touching {
-            let point = point_position_m(&points, k);
+            let point = if pressed {
+                (world_from_hand * Point3::from(cell.pose_in_hand.translation.vector)).coords
+            } else {
+                point_position_m(&points, k)
+            };
             if point.z >= contact.min_contact_height_m {
                 set.cells.push(k);
                 set.points_m.push(point);

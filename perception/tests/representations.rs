@@ -148,6 +148,26 @@ fn contacts_normal_and_object_centre() {
     let set = detect_contacts(&h, &contact, &representation).unwrap();
     assert_eq!(set.cells, vec![0, 1, 2, 3, 32]);
     assert!(set.object_encountered(&contact), "5 > 1 cells");
+    // A pressed cell whose proximity ray sees nothing (an edge or a curved
+    // side pressing it) touches the object on the skin, not 3 cm out
+    // where its tactile point cloud point lies.
+    let mut edge = h.clone();
+    edge.skin.cells[0].distance_m = None;
+    let on_skin = detect_contacts(&edge, &contact, &representation).unwrap();
+    let c0 = edge.skin.cells[0].pose_in_hand.translation.vector;
+    close(
+        on_skin.points_m[0].as_slice(),
+        &to_world(c0.x, c0.y, c0.z),
+        "pressed cell on the skin",
+    );
+    let cloud = handsight_perception::hand_points(&edge, &representation).unwrap();
+    let out = c0 + edge.skin.cells[0].normal_in_hand() * representation.max_distance_m;
+    close(
+        &cloud[0][..3],
+        &to_world(out.x, out.y, out.z),
+        "its cloud point",
+    );
+
     // The same hand at the table: contact points below min_contact_height_m
     // (1 cm) are the table and are left out. Hand z is world z here, and no
     // point is more than 4.5 cm above the hand origin.

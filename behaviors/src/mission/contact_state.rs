@@ -19,10 +19,10 @@ pub struct PushRecord {
     pub start_m: Vector3<f64>,
     /// Push direction (unit, world; zero for verification).
     pub direction: Vector3<f64>,
-    /// Into the object from the skin that touched it as the push ended:
-    /// the mean outward normal of the hand's contacting cells, in the
-    /// table plane (unit, world; `None` when no cell touched at the end,
-    /// and for verification). A hand pushing with its palm at an angle
+    /// Into the object from the skin that touched it last in the push
+    /// (the push ends backed off 1 cm): the mean outward normal of the
+    /// hand's contacting cells, in the table plane (unit, world; `None`
+    /// when no cell touched, and for verification). A hand pushing with its palm at an angle
     /// to the push direction meets the object along this normal, not
     /// along the push.
     pub surface_normal: Option<Vector3<f64>>,
@@ -40,6 +40,43 @@ impl PushRecord {
         self.surface_normal
             .or(Some(self.direction))
             .and_then(|v| Unit::try_new(v, 1e-9))
+    }
+}
+
+/// One side of an object as a hand felt it: contact points and the
+/// direction into the object from them.
+#[derive(Clone, Copy, Debug)]
+pub struct FeltSide<'a> {
+    /// The contact points, world, m.
+    pub points_m: &'a [Point3<f64>],
+    /// Into the object (unit, world, table plane).
+    pub into: Unit<Vector3<f64>>,
+}
+
+/// Contact points a push keeps of its own (the newest).
+pub const PUSH_TOUCH_POINTS: usize = 300;
+
+/// What the skin felt during the push under way: the newest touching
+/// normal and points, taken into the push's record when it is classified.
+#[derive(Clone, Debug, Default)]
+pub struct PushTouch {
+    /// The touching skin's normal at the last cycle a cell touched.
+    pub normal: Option<Vector3<f64>>,
+    /// The newest [`PUSH_TOUCH_POINTS`] contact points.
+    pub points_m: Vec<Point3<f64>>,
+}
+
+impl PushTouch {
+    /// Adds one cycle's contact of the pushing hand.
+    pub fn feel(&mut self, normal: Option<Vector3<f64>>, points: &[Point3<f64>]) {
+        if normal.is_some() {
+            self.normal = normal;
+        }
+        self.points_m.extend_from_slice(points);
+        if self.points_m.len() > PUSH_TOUCH_POINTS {
+            let excess = self.points_m.len() - PUSH_TOUCH_POINTS;
+            self.points_m.drain(..excess);
+        }
     }
 }
 
@@ -98,6 +135,14 @@ pub struct ContactState {
     /// The centre of each verification grasp planned for it, in order
     /// (world, m).
     pub grasp_centres_m: Vec<Point3<f64>>,
+    /// What the skin felt during the push under way.
+    pub push_touch: PushTouch,
+    /// What it felt in the latest push that touched it, classified or not
+    /// (a push whose contact was too short for a window gives no record
+    /// but still moved the object): the side the centre is estimated from.
+    /// The contact's older points lie on the sides pushed before, where
+    /// the object no longer stands.
+    pub felt: PushTouch,
     /// Whether the end-of-search revisit has already taken it up.
     pub revisited: bool,
     /// How often a sweep met it again and took it up (undecided).
@@ -128,31 +173,69 @@ impl ContactState {
             marks: Vec::new(),
             verification_attempts: 0,
             grasp_centres_m: Vec::new(),
+            push_touch: PushTouch::default(),
+            felt: PushTouch::default(),
             revisited: false,
             taken_up: 0,
         }
     }
 
+    /// The side the last push felt: the latest touching push's own
+    /// contact points and skin normal ([`ContactState::felt`]), while
+    /// nothing touched the contact since (a squeeze, a sweep meeting it
+    /// again); else the contact's newest `recent` and the last push's
+    /// [`PushRecord::into_object`]. `None` before the first push.
+    pub fn last_side(&self, recent: usize) -> Option<FeltSide<'_>> {
+        let last = self.pushes.last()?;
+        let into = last.into_object()?;
+        if !self.felt.points_m.is_empty() && self.felt.points_m.last() == self.points_m.last() {
+            let into = self
+                .felt
+                .normal
+                .and_then(|n| Unit::try_new(n, 1e-9))
+                .unwrap_or(into);
+            return Some(FeltSide {
+                points_m: &self.felt.points_m,
+                into,
+            });
+        }
+        let k = self.points_m.len().min(recent);
+        if k == 0 {
+            return None;
+        }
+        Some(FeltSide {
+            points_m: &self.points_m[self.points_m.len() - k..],
+            into,
+        })
+    }
+
+    /// [`estimate_object_centre`](handsight_planning::estimate_object_centre)
+    /// of the side the last push felt ([`ContactState::last_side`]).
+    pub fn last_side_centre_m(
+        &self,
+        recent: usize,
+        push: &handsight_planning::PushConfig,
+    ) -> Option<Point3<f64>> {
+        let side = self.last_side(recent)?;
+        handsight_planning::estimate_object_centre(side.points_m, &-side.into, push).ok()
+    }
+
     /// Where the object's centre is estimated to be now (world, m): the
-    /// mean of the last `recent` contact points, moved
-    /// `assumed_object_radius_m` into the object along the last push's
-    /// [`PushRecord::into_object`] (one hand feels one side), or their plain mean once the verification
-    /// squeeze touched both sides; clamped into the map's `[min, max]` in
-    /// the table plane (an object never stands off the table).
+    /// mean of the side the last push felt ([`ContactState::last_side`]),
+    /// moved `assumed_object_radius_m` into the object (one hand feels one
+    /// side), or the plain mean of the newest [`CENTRE_POINTS`] once the
+    /// verification squeeze touched both sides; clamped into the map's
+    /// `[min, max]` in the table plane (an object never stands off the
+    /// table).
     pub fn centre_estimate_m(
         &self,
         push: &handsight_planning::PushConfig,
         bounds_xy_m: [[f64; 2]; 2],
     ) -> Option<Point3<f64>> {
-        let k = self.points_m.len().min(CENTRE_POINTS);
-        let recent = &self.points_m[self.points_m.len() - k..];
         let mean = self.recent_mean_m(CENTRE_POINTS)?;
-        let into = self.pushes.last().and_then(PushRecord::into_object);
-        let mut c = match (&self.verification, into) {
-            (None, Some(into)) => {
-                handsight_planning::estimate_object_centre(recent, &-into, push).unwrap_or(mean)
-            }
-            _ => mean,
+        let mut c = match &self.verification {
+            None => self.last_side_centre_m(CENTRE_POINTS, push).unwrap_or(mean),
+            Some(_) => mean,
         };
         let [lo, hi] = bounds_xy_m;
         c.x = c.x.clamp(lo[0], hi[0]);

@@ -25,7 +25,10 @@ mod sweep;
 mod world;
 
 pub use classifier::{MissionClassifier, TruthSource, TRUTH_RADIUS_M};
-pub use contact_state::{belief_posterior, Belief, ContactState, PushRecord, MAX_CONTACT_POINTS};
+pub use contact_state::{
+    belief_posterior, Belief, ContactState, FeltSide, PushRecord, PushTouch, CENTRE_POINTS,
+    MAX_CONTACT_POINTS, PUSH_TOUCH_POINTS,
+};
 pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, GraspStart, MissionPhase};
 pub use error::MissionError;
 pub use known_contacts::Recognised;

@@ -238,11 +238,24 @@ fn step_arm<R>(
                         SkillStatus::Succeeded => Some(push.trajectory().clone()),
                         _ => None,
                     };
+                    let failed = matches!(status, SkillStatus::Failed(_));
                     if let SkillStatus::Failed(r) = &status {
                         task.outcome = Some(Err(r.clone()));
                     }
+                    let ended = failed || trajectory.is_some();
+                    let mut normal = None;
                     if let Some(c) = w.contacts.iter_mut().find(|c| c.id == id) {
+                        // The push ends backed off the object: what it
+                        // felt is the last it touched.
+                        c.push_touch.feel(surface, &points);
                         c.add_points(points);
+                        if ended {
+                            let touch = std::mem::take(&mut c.push_touch);
+                            normal = touch.normal;
+                            if !touch.points_m.is_empty() {
+                                c.felt = touch;
+                            }
+                        }
                     }
                     if let Some(t) = trajectory {
                         let outcome = classify(
@@ -252,7 +265,7 @@ fn step_arm<R>(
                             &t,
                             start,
                             direction,
-                            surface,
+                            normal,
                             robot,
                             classifier,
                         )?;

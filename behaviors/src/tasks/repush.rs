@@ -1,10 +1,10 @@
 //! `Repush`: go round the object and push it again on a new side.
 
-use handsight_planning::{estimate_object_centre, RepushOutcome, RepushPlan};
+use handsight_planning::{RepushOutcome, RepushPlan};
 use handsight_robot::EePose;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
+use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle, CENTRE_POINTS};
 use crate::skills::{PathFollower, SkillsConfig};
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -89,20 +89,12 @@ impl StatefulAction for Repush {
         if c.pushes.len() as i64 > max {
             return Ok(NodeStatus::Failure);
         }
-        let (Some(planner), Some(last)) = (c.repush.as_mut(), c.pushes.last()) else {
+        // Round the centre of the side the last push felt.
+        let centre = c.last_side_centre_m(CENTRE_POINTS, &planning.push);
+        let (Some(planner), Some(centre)) = (c.repush.as_mut(), centre) else {
             w.note(format!(
-                "re-push of contact {id}: no re-push planner or no push yet"
+                "re-push of contact {id}: no re-push planner, no push yet or no centre"
             ));
-            return Ok(NodeStatus::Failure);
-        };
-        let Some(into) = last.into_object() else {
-            return Ok(NodeStatus::Failure);
-        };
-        let normal = -into;
-        let k = c.points_m.len().min(200);
-        let Ok(centre) =
-            estimate_object_centre(&c.points_m[c.points_m.len() - k..], &normal, &planning.push)
-        else {
             return Ok(NodeStatus::Failure);
         };
         let allowed = Some([region.min_xy_m, region.max_xy_m]);

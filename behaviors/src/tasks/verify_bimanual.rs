@@ -8,9 +8,7 @@ use handsight_robot::PerHand;
 use handsight_planning::{estimate_object_centre, PushConfig};
 use nalgebra::Point3;
 
-use crate::mission::{
-    BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle, PushRecord,
-};
+use crate::mission::{BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle};
 use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -20,18 +18,20 @@ use super::task_context::{contact_port, need, read_contact};
 /// Contact points the grasp is planned from: the last push's final ones.
 pub const GRASP_CLOUD_POINTS: usize = 300;
 
-/// The contact as it lies now: the last push's final contact points (the
-/// object moved during the push), mirrored through the centre estimated
-/// from them along the touching skin's normal ([`PushRecord::into_object`];
-/// one hand saw one side; the object is taken as point-symmetric), so that
-/// the grasp's centre and axis come out right.
+/// The contact as it lies now: the side the last push felt
+/// ([`ContactState::last_side`]: its own contact points, as the object
+/// stood at its end), mirrored through the centre estimated from them
+/// along the touching skin's normal (one hand saw one side; the object is
+/// taken as point-symmetric), so that the grasp's centre and axis come
+/// out right.
 fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
     let k = c.points_m.len().min(GRASP_CLOUD_POINTS);
-    let recent = &c.points_m[c.points_m.len() - k..];
-    let Some(into) = c.pushes.last().and_then(PushRecord::into_object) else {
-        return recent.to_vec();
+    let newest = &c.points_m[c.points_m.len() - k..];
+    let Some(side) = c.last_side(GRASP_CLOUD_POINTS) else {
+        return newest.to_vec();
     };
-    let Ok(centre) = estimate_object_centre(recent, &-into, push) else {
+    let recent = side.points_m;
+    let Ok(centre) = estimate_object_centre(recent, &-side.into, push) else {
         return recent.to_vec();
     };
     let mut cloud = recent.to_vec();
