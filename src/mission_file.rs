@@ -398,6 +398,7 @@ impl LoadedMission {
         let planning_path = or_default(&file.configs.planning, "configs/planning.toml");
         let planning = PlanningConfig::from_file(&planning_path)
             .map_err(|e| anyhow!("{p}: configs.planning = {}: {e}", planning_path.display()))?;
+        check_transit_height(&p.to_string(), &file.runtime, &planning, &catalogue)?;
         let control_path = or_default(&file.configs.control, "configs/control.toml");
         let control_text = std::fs::read_to_string(&control_path)
             .with_context(|| format!("{p}: configs.control = {}", control_path.display()))?;
@@ -538,6 +539,39 @@ fn target_label(
     Label::new(index, weight).map_err(|e| anyhow!("{path}: target: {e}"))
 }
 
+/// The hands cross the workspace at `runtime.skills.transit_height_m`
+/// above the table, over objects they have not touched as well as marked
+/// ones, so the hand's underside (the planner's hand box) must clear the
+/// catalogue's tallest object standing.
+fn check_transit_height(
+    path: &str,
+    runtime: &RuntimeConfig,
+    planning: &PlanningConfig,
+    catalogue: &Catalogue,
+) -> anyhow::Result<()> {
+    let tallest = catalogue
+        .object
+        .iter()
+        .filter_map(|o| o.shape.as_ref().map(|s| (s.height_m(), o.name.as_str())))
+        .max_by(|a, b| a.0.total_cmp(&b.0));
+    let Some((height_m, name)) = tallest else {
+        return Ok(());
+    };
+    let half_z = planning.hand.half_extents_m[2];
+    let transit = runtime.skills.transit_height_m;
+    if transit < height_m + half_z {
+        bail!(
+            "{path}: runtime.skills.transit_height_m = {transit}: a hand crossing the workspace \
+             there has its underside at {:.3} m, below the top of the catalogue's tallest object \
+             ({name}, {height_m} m); allowed >= {:.3} (that height plus the planner hand's \
+             half-height, {half_z} m)",
+            transit - half_z,
+            height_m + half_z
+        );
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -615,6 +649,18 @@ mod tests {
         ))
         .unwrap_err();
         assert!(format!("{e:#}").contains("runtime.confidence_threshold = 2"));
+        // The cereal box stands 0.26 m, the planner's hand is 0.16 m tall.
+        let e = parse(&format!(
+            "{TARGET}{RANDOM}[runtime.skills]\ntransit_height_m = 0.3\n"
+        ))
+        .unwrap_err();
+        let msg = format!("{e:#}");
+        assert!(
+            msg.contains("runtime.skills.transit_height_m = 0.3")
+                && msg.contains("cereal_box, 0.26 m")
+                && msg.contains("allowed >= 0.340"),
+            "{msg}"
+        );
         let e = parse(&format!(
             "{TARGET}{RANDOM}[classifier]\nkind = \"calibrated\"\n"
         ))

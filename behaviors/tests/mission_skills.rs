@@ -227,6 +227,18 @@ fn a_squeeze_hand_that_touches_something_on_its_way_stops_instead_of_driving_on(
     assert!(why.contains("touched something"), "{why}");
     let limit = handsight_behaviors::mission::SafetyLimits::default().max_skin_cell_force_n;
     assert!(peak_n < limit / 2.0, "peak {peak_n} N");
+    // What it touched is told, for the grasp to be planned around: the
+    // pressed cells lie on the left hand's leading side, at the box's +y
+    // face (0.08 x 0.08 m, centred at x 0.3, y 0), within a cell's reach.
+    let touch = squeeze.approach_touch().expect("the touch is recorded");
+    assert_eq!(touch.hand, Hand::Left);
+    assert!(!touch.points_m.is_empty());
+    for p in &touch.points_m {
+        assert!(
+            (p.x - 0.3).abs() < 0.06 && (p.y - 0.04).abs() < 0.015 && p.z < 0.12,
+            "{p}"
+        );
+    }
 }
 
 #[test]

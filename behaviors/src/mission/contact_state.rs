@@ -6,7 +6,7 @@ use handsight_perception::{
     fuse, max_confidence, FusedEstimate, FusionConfig, FusionRule, Label, Posterior, Vote,
     WeightClass,
 };
-use handsight_planning::{ObjectId, PushPlan, RepushPlanner};
+use handsight_planning::{CollisionRegion, ObjectId, PushPlan, RepushPlanner};
 use handsight_robot::Hand;
 use nalgebra::{Point3, Unit, Vector3};
 
@@ -147,6 +147,11 @@ pub struct ContactState {
     pub revisited: bool,
     /// How often a sweep met it again and took it up (undecided).
     pub taken_up: u32,
+    /// What a hand touched on its way to one of its verification grasps
+    /// (the pressed cells' box, grown by the map's collision margin, from
+    /// the table up): obstacles to its grasps from then on, which the map
+    /// did not hold (nothing marked them).
+    pub approach_obstacles: Vec<CollisionRegion>,
 }
 
 /// Contact points a centre estimate is made from (the newest).
@@ -177,6 +182,7 @@ impl ContactState {
             felt: PushTouch::default(),
             revisited: false,
             taken_up: 0,
+            approach_obstacles: Vec::new(),
         }
     }
 

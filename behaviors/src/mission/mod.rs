@@ -12,6 +12,7 @@ mod cycle;
 mod error;
 mod known_contacts;
 mod perceive;
+pub(crate) use perceive::on_hand;
 mod report;
 mod report_builder;
 mod resume_sweep;

@@ -56,7 +56,25 @@ pub fn without_other_hand(
     half_extents_m: [f64; 3],
     margin_m: f64,
 ) -> ContactSet {
-    let pose = other.pose.to_isometry();
+    let mut out = ContactSet::default();
+    for (cell, p) in contacts.cells.iter().zip(&contacts.points_m) {
+        if !on_hand(&Point3::from(*p), other, half_extents_m, margin_m) {
+            out.cells.push(*cell);
+            out.points_m.push(*p);
+        }
+    }
+    out
+}
+
+/// Whether world point `p` lies on `hand`: within its box (the planner's
+/// `half_extents_m`: x palm normal, y width, z up) grown by `margin_m`.
+pub fn on_hand(
+    p: &Point3<f64>,
+    hand: &HandObservation,
+    half_extents_m: [f64; 3],
+    margin_m: f64,
+) -> bool {
+    let local = hand.pose.to_isometry().inverse_transform_point(p);
     // Robot hand frame: x along the fingers (the planner's z), y across the
     // palm, z out of the palm (the planner's x).
     let half = [
@@ -64,16 +82,7 @@ pub fn without_other_hand(
         half_extents_m[1] + margin_m,
         half_extents_m[0] + margin_m,
     ];
-    let mut out = ContactSet::default();
-    for (cell, p) in contacts.cells.iter().zip(&contacts.points_m) {
-        let local = pose.inverse_transform_point(&Point3::from(*p));
-        let on_other = (0..3).all(|a| local[a].abs() <= half[a]);
-        if !on_other {
-            out.cells.push(*cell);
-            out.points_m.push(*p);
-        }
-    }
-    out
+    (0..3).all(|a| local[a].abs() <= half[a])
 }
 
 /// Into the object `contacts` touch, from `hand`'s skin: the mean outward

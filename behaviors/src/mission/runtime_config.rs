@@ -82,6 +82,11 @@ pub struct RuntimeConfig {
     /// left undecided and taken up again when a sweep meets it, for at
     /// most this many verifications in all.
     pub max_verification_attempts: u32,
+    /// A verification grasp whose approach touched something before the
+    /// hand's last move in (an object no sweep marked) is re-planned
+    /// around it straight away, at most this many times per verification;
+    /// past that the verification fails as before.
+    pub max_grasp_replans: u32,
     /// Once the search is over without the target, this many of the
     /// contacts whose evidence gave the target the most probability are
     /// revisited and verified with both hands before `not_found` (0: the
@@ -124,6 +129,7 @@ impl Default for RuntimeConfig {
             },
             same_object_radius_m: 0.07,
             max_verification_attempts: 2,
+            max_grasp_replans: 2,
             max_revisits: 2,
             min_revisit_probability: 0.01,
             other_hand_margin_m: 0.02,
@@ -244,6 +250,7 @@ impl RuntimeConfig {
                 1,
                 10,
             ),
+            ("max_grasp_replans", self.max_grasp_replans, 0, 10),
             ("max_revisits", self.max_revisits, 0, 20),
             ("max_contacts", self.max_contacts, 1, 100_000),
         ];

@@ -81,6 +81,9 @@ pub struct BimanualTask {
     /// Set by the runtime when the task is over (the squeeze: once
     /// classified).
     pub outcome: Option<Result<(), String>>,
+    /// How often this verification's grasp was re-planned around what a
+    /// hand touched on its way (`runtime.max_grasp_replans`).
+    pub replans: u32,
 }
 
 /// Everything the runtime and the task nodes share.

@@ -26,5 +26,5 @@ pub use push::PushSkill;
 pub use safe_stop::safe_stop;
 pub use skill_status::SkillStatus;
 pub use skills_config::SkillsConfig;
-pub use squeeze::VerificationSqueeze;
+pub use squeeze::{ApproachTouch, VerificationSqueeze};
 pub use trajectory::Trajectory;

@@ -40,8 +40,11 @@ pub struct SkillsConfig {
     pub skin_deadband_n: f64,
     /// Gap between palm and object at which grasp closing starts, m.
     pub pre_touch_gap_m: f64,
-    /// Hand-centre height for moves over the workspace (above every
-    /// object), m above the table.
+    /// Hand-centre height for moves over the workspace, m above the table:
+    /// the hand's underside must clear every object it may meet, unmarked
+    /// ones too (0.35: the catalogue's tallest, the 0.26 m cereal box, plus
+    /// the planner hand's 0.08 m half-height and 1 cm; a mission file
+    /// checks it against its catalogue).
     pub transit_height_m: f64,
     /// How long the bimanual verification squeeze records once both hands
     /// touch, s (>= one window of T = 100 frames at 100 Hz).
@@ -103,7 +106,7 @@ impl Default for SkillsConfig {
             timeout_margin_s: 2.0,
             skin_deadband_n: 0.05,
             pre_touch_gap_m: 0.015,
-            transit_height_m: 0.25,
+            transit_height_m: 0.35,
             verification_record_s: 1.5,
             assumed_friction: 0.4,
             grip_settle_s: 0.5,

@@ -44,6 +44,33 @@ pub struct VerificationSqueeze {
     contact_force_n: PerHand<f64>,
     tare: PerHand<Wrench>,
     centre_check: Option<CentreCheck>,
+    approach_touch: Option<ApproachTouch>,
+}
+
+/// What a hand touched on its way to the grasp, before its last move in:
+/// something in the way that the map did not hold (an object no sweep
+/// marked, or more of one than was marked).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ApproachTouch {
+    /// The hand that touched.
+    pub hand: Hand,
+    /// The pressed cells' positions (world, on the skin): every cell that
+    /// felt at least `approach_touch_force_n`.
+    pub points_m: Vec<Point3<f64>>,
+}
+
+impl ApproachTouch {
+    fn felt(hand: Hand, obs: &handsight_robot::HandObservation, skills: &SkillsConfig) -> Self {
+        let pose = obs.pose.to_isometry();
+        let points_m = obs
+            .skin
+            .cells
+            .iter()
+            .filter(|c| c.valid && c.total_force_n() >= skills.approach_touch_force_n)
+            .map(|c| pose * Point3::from(c.pose_in_hand.translation.vector))
+            .collect();
+        Self { hand, points_m }
+    }
 }
 
 /// A synthesised grasp's centre, which a closing hand's origin must not
@@ -92,6 +119,7 @@ impl VerificationSqueeze {
             contact_force_n: PerHand::default(),
             tare: PerHand::default(),
             centre_check: None,
+            approach_touch: None,
         })
     }
 
@@ -176,6 +204,19 @@ impl VerificationSqueeze {
         match self.phase {
             Phase::Approaching => {
                 let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
+                // Pressing past the skills' guards anywhere on the way (the
+                // wrist end and the box's edges carry no cells, and the
+                // first move up is not checked for touches) stops both
+                // hands before the safety limits end the mission.
+                if let Some((hand, why)) = Hand::BOTH
+                    .into_iter()
+                    .find_map(|h| guard_crossed(&obs.hands[h], &self.skills).map(|w| (h, w)))
+                {
+                    return Ok(self.fail(format!(
+                        "{} hand stopped on its way to the grasp: {why}",
+                        hand.name()
+                    )));
+                }
                 for hand in Hand::BOTH {
                     // A hand that touches something on the way (the object
                     // wider than the grasp cloud showed, or another object)
@@ -191,6 +232,8 @@ impl VerificationSqueeze {
                         if self.paths[hand].reached() + 1 >= self.paths[hand].len() {
                             self.paths[hand].finish();
                         } else {
+                            self.approach_touch =
+                                Some(ApproachTouch::felt(hand, &obs.hands[hand], &self.skills));
                             return Ok(self.fail(format!(
                                 "{} hand touched something ({:.2} N on a skin cell) on its way to the grasp",
                                 hand.name(),
@@ -301,6 +344,12 @@ impl VerificationSqueeze {
             HandCommand::Twist(Twist::zero()),
             HandCommand::Twist(Twist::zero()),
         )
+    }
+
+    /// What a hand touched on its way to the grasp, if that ended the
+    /// squeeze.
+    pub fn approach_touch(&self) -> Option<&ApproachTouch> {
+        self.approach_touch.as_ref()
     }
 
     /// Where the squeeze stands.

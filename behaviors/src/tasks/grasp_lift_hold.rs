@@ -60,6 +60,7 @@ impl StatefulAction for GraspLiftHold {
             contact: id,
             kind: BimanualKind::GraspLift(Box::new(skill)),
             outcome: None,
+            replans: 0,
         });
         Ok(NodeStatus::Running)
     }

@@ -2,13 +2,16 @@
 //! together (paper 003, III-B c).
 
 use handsight_perception::NEGATIVE_OBJECT;
-use handsight_planning::{synthesize_bimanual_grasp, GraspSynthesis, ObjectId};
+use handsight_planning::{synthesize_bimanual_grasp, CollisionRegion, GraspSynthesis, ObjectId};
 use handsight_robot::PerHand;
 
 use handsight_planning::{estimate_object_centre, PushConfig};
 use nalgebra::Point3;
 
-use crate::mission::{BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle};
+use crate::mission::on_hand;
+use crate::mission::{
+    BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle, MissionWorld,
+};
 use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -52,6 +55,128 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
     [c.x, c.y, c.z]
 }
 
+/// What a hand touched on its way as an obstacle: the pressed cells'
+/// (`points_m`, not empty) box grown by `margin_m` in the table plane and up, from the table.
+fn touched_region(points_m: &[Point3<f64>], table_z_m: f64, margin_m: f64) -> CollisionRegion {
+    let (lo, hi) = points_m.iter().fold(
+        (
+            Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
+            Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+        ),
+        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
+    );
+    CollisionRegion {
+        min_m: Point3::new(lo.x - margin_m, lo.y - margin_m, table_z_m),
+        max_m: Point3::new(
+            hi.x + margin_m,
+            hi.y + margin_m,
+            hi.z.max(table_z_m) + margin_m,
+        ),
+        object: None,
+    }
+}
+
+/// Plans contact `id`'s grasp from the hands' poses now and starts the
+/// squeeze (RUNNING), or notes why there is no feasible grasp (FAILURE).
+/// Obstacles: the map's collision regions (less the candidate's own marks,
+/// marks centred within `same_object_radius_m` of it and `negative` ones)
+/// and what hands touched on their way to its earlier grasps.
+fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStatus, NodeError> {
+    let c = w
+        .contact(id)
+        .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
+    // The candidate's own marks, marks whose centre lies within
+    // `same_object_radius_m` of its estimated centre (another side of
+    // it, marked before it was recognised), and marks the classifier
+    // called `negative` (no object: a phantom contact, or one that
+    // moved away) are not obstacles to its grasp. The hands' approach
+    // is guarded, so a touch on the way still ends it.
+    let own = c.marks.clone();
+    let centre = w.contact_centre_m(id);
+    let radius = w.spec.runtime.same_object_radius_m;
+    let negative = w.spec.class_names.get(NEGATIVE_OBJECT).cloned();
+    let is_negative = |o: ObjectId| {
+        w.map
+            .object(o)
+            .is_ok_and(|m| negative.as_deref() == Some(m.label().class.as_str()))
+    };
+    let mut regions: Vec<_> = w
+        .map
+        .collision_regions()
+        .into_iter()
+        .filter(|r| {
+            r.object
+                .is_none_or(|o| !own.contains(&o) && !is_negative(o))
+        })
+        .filter(|r| {
+            centre.is_none_or(|c| {
+                let m = nalgebra::center(&r.min_m, &r.max_m);
+                ((m.x - c.x).powi(2) + (m.y - c.y).powi(2)).sqrt() >= radius
+            })
+        })
+        .collect();
+    regions.extend(c.approach_obstacles.iter().copied());
+    let cloud = grasp_cloud(c, &w.spec.planning.push);
+    let synthesis = synthesize_bimanual_grasp(&cloud, &regions, w.table_z_m(), &w.spec.planning)
+        .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
+    let planning = &w.spec.planning;
+    let palm_offset = planning.hand.half_extents_m[0];
+    let min_touch = palm_offset + planning.push.assumed_object_radius_m;
+    let grasp = match synthesis {
+        GraspSynthesis::Feasible(grasp) => {
+            let centre = grasp.centre_m;
+            if let Some(c) = w.contact_mut(id) {
+                c.grasp_centres_m.push(centre);
+            }
+            w.grasps_started.push(GraspStart {
+                contact_id: id,
+                centre_m: [centre.x, centre.y, centre.z],
+            });
+            grasp
+        }
+        GraspSynthesis::Infeasible(why) => {
+            let centre = cloud_centre(&cloud);
+            let near: Vec<_> = regions
+                .iter()
+                .map(|r| {
+                    let m = nalgebra::center(&r.min_m, &r.max_m);
+                    let size = r.max_m - r.min_m;
+                    format!(
+                        "[{:.2}, {:.2}] {:.2}x{:.2}x{:.2}",
+                        m.x, m.y, size.x, size.y, size.z
+                    )
+                })
+                .collect();
+            w.note(format!(
+                "verification of contact {id}: no feasible grasp around {centre:?} ({why:?}); obstacles (centre, size): {}",
+                near.join(", ")
+            ));
+            return Ok(NodeStatus::Failure);
+        }
+    };
+    let start = PerHand::new(
+        w.observation.hands.left.pose,
+        w.observation.hands.right.pose,
+    );
+    let squeeze = VerificationSqueeze::from_grasp(
+        &grasp,
+        min_touch,
+        palm_offset,
+        w.transit_z_m(),
+        start,
+        &w.spec.control.grasp_closing,
+        &w.spec.runtime.skills,
+    )
+    .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
+    w.bimanual = Some(BimanualTask {
+        contact: id,
+        kind: BimanualKind::Squeeze(Box::new(squeeze)),
+        outcome: None,
+        replans,
+    });
+    Ok(NodeStatus::Running)
+}
+
 /// Synthesises an opposing two-hand grasp from the contact as it lies now
 /// (its last 300 contact points, mirrored through the estimated centre;
 /// its own marks, any mark centred within `same_object_radius_m` of it and
@@ -59,6 +184,14 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 /// axis first), moves both hands to it,
 /// closes in to the 0.3 N contact threshold, records both hands and has
 /// the runtime classify the squeeze with both hands' tokens active.
+///
+/// A hand that touches something on its way, before its last move in (an
+/// object no sweep marked beside the candidate), stops the squeeze; the
+/// pressed cells' box, grown by the map's collision margin, becomes an
+/// obstacle to this contact's grasps (`ContactState::approach_obstacles`)
+/// and the grasp is planned again from where the hands stand, at most
+/// `runtime.max_grasp_replans` times per verification. A touch on the
+/// other hand is no obstacle: it ends the verification.
 ///
 /// - SUCCESS: verification names the target (object and weight class;
 ///   under the `fused` evidence policy the squeeze's windows are fused with
@@ -69,7 +202,8 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 ///   grasp that follows.
 /// - FAILURE: verification names something else, or the target below
 ///   `threshold` (the contact then stays undecided, `IsUndecided`), no
-///   feasible grasp, or the squeeze failed (timeout, no contact); the grip
+///   feasible grasp, or the squeeze failed (timeout, no contact, a touch on
+///   the way past the re-plans); the grip
 ///   is released to a stop: both hands hold still where they are.
 /// - RUNNING: approaching, closing or recording.
 /// - halted: both hands stop where they are (grip neither tightened nor
@@ -102,102 +236,14 @@ impl StatefulAction for VerifyBimanual {
     fn on_start(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
         let id = read_contact(ctx)?;
         let mut w = need(&self.handle, "VerifyBimanual")?.lock();
-        let c = w
-            .contact(id)
-            .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
-        // The candidate's own marks, marks whose centre lies within
-        // `same_object_radius_m` of its estimated centre (another side of
-        // it, marked before it was recognised), and marks the classifier
-        // called `negative` (no object: a phantom contact, or one that
-        // moved away) are not obstacles to its grasp. The hands' approach
-        // is guarded, so a touch on the way still ends it.
-        let own = c.marks.clone();
-        let centre = w.contact_centre_m(id);
-        let radius = w.spec.runtime.same_object_radius_m;
-        let negative = w.spec.class_names.get(NEGATIVE_OBJECT).cloned();
-        let is_negative = |o: ObjectId| {
-            w.map
-                .object(o)
-                .is_ok_and(|m| negative.as_deref() == Some(m.label().class.as_str()))
-        };
-        let regions: Vec<_> = w
-            .map
-            .collision_regions()
-            .into_iter()
-            .filter(|r| {
-                r.object
-                    .is_none_or(|o| !own.contains(&o) && !is_negative(o))
-            })
-            .filter(|r| {
-                centre.is_none_or(|c| {
-                    let m = nalgebra::center(&r.min_m, &r.max_m);
-                    ((m.x - c.x).powi(2) + (m.y - c.y).powi(2)).sqrt() >= radius
-                })
-            })
-            .collect();
-        let cloud = grasp_cloud(c, &w.spec.planning.push);
-        let synthesis =
-            synthesize_bimanual_grasp(&cloud, &regions, w.table_z_m(), &w.spec.planning)
-                .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
-        let planning = &w.spec.planning;
-        let palm_offset = planning.hand.half_extents_m[0];
-        let min_touch = palm_offset + planning.push.assumed_object_radius_m;
+        if w.contact(id).is_none() {
+            return Err(NodeError::new(format!("VerifyBimanual: no contact {id}")));
+        }
         w.identified = Some(id);
         if let Some(c) = w.contact_mut(id) {
             c.verification_attempts += 1;
         }
-        let grasp = match synthesis {
-            GraspSynthesis::Feasible(grasp) => {
-                let centre = grasp.centre_m;
-                if let Some(c) = w.contact_mut(id) {
-                    c.grasp_centres_m.push(centre);
-                }
-                w.grasps_started.push(GraspStart {
-                    contact_id: id,
-                    centre_m: [centre.x, centre.y, centre.z],
-                });
-                grasp
-            }
-            GraspSynthesis::Infeasible(why) => {
-                let centre = cloud_centre(&cloud);
-                let near: Vec<_> = regions
-                    .iter()
-                    .map(|r| {
-                        let m = nalgebra::center(&r.min_m, &r.max_m);
-                        let size = r.max_m - r.min_m;
-                        format!(
-                            "[{:.2}, {:.2}] {:.2}x{:.2}x{:.2}",
-                            m.x, m.y, size.x, size.y, size.z
-                        )
-                    })
-                    .collect();
-                w.note(format!(
-                    "verification of contact {id}: no feasible grasp around {centre:?} ({why:?}); obstacles (centre, size): {}",
-                    near.join(", ")
-                ));
-                return Ok(NodeStatus::Failure);
-            }
-        };
-        let start = PerHand::new(
-            w.observation.hands.left.pose,
-            w.observation.hands.right.pose,
-        );
-        let squeeze = VerificationSqueeze::from_grasp(
-            &grasp,
-            min_touch,
-            palm_offset,
-            w.transit_z_m(),
-            start,
-            &w.spec.control.grasp_closing,
-            &w.spec.runtime.skills,
-        )
-        .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
-        w.bimanual = Some(BimanualTask {
-            contact: id,
-            kind: BimanualKind::Squeeze(Box::new(squeeze)),
-            outcome: None,
-        });
-        Ok(NodeStatus::Running)
+        start_squeeze(&mut w, id, 0)
     }
 
     fn on_running(&mut self, ctx: &mut TickCtx<'_>) -> Result<NodeStatus, NodeError> {
@@ -211,8 +257,53 @@ impl StatefulAction for VerifyBimanual {
         match outcome {
             None => Ok(NodeStatus::Running),
             Some(Err(_)) => {
-                w.bimanual = None;
-                Ok(NodeStatus::Failure)
+                let touched = match w.bimanual.take() {
+                    Some(BimanualTask {
+                        kind: BimanualKind::Squeeze(s),
+                        replans,
+                        ..
+                    }) => s.approach_touch().cloned().map(|t| (t, replans)),
+                    _ => None,
+                };
+                match touched {
+                    Some((touch, replans)) if replans < w.spec.runtime.max_grasp_replans => {
+                        // The other hand (on its own way in) is no obstacle
+                        // to re-plan around; the hands still touch each
+                        // other, so the verification ends (FAILURE).
+                        let other = &w.observation.hands[touch.hand.other()];
+                        let half = w.spec.planning.hand.half_extents_m;
+                        let margin = w.spec.runtime.other_hand_margin_m;
+                        let points: Vec<_> = touch
+                            .points_m
+                            .iter()
+                            .filter(|p| !on_hand(p, other, half, margin))
+                            .copied()
+                            .collect();
+                        if points.is_empty() {
+                            w.note(format!(
+                                "verification of contact {id}: what the {} hand touched on its way was the other hand",
+                                touch.hand.name()
+                            ));
+                            return Ok(NodeStatus::Failure);
+                        }
+                        let region =
+                            touched_region(&points, w.table_z_m(), w.map.collision_margin_m());
+                        w.note(format!(
+                            "verification of contact {id}: re-planning the grasp around what the {} hand touched, [{:.3}, {:.3}] to [{:.3}, {:.3}] up to {:.3} m",
+                            touch.hand.name(),
+                            region.min_m.x,
+                            region.min_m.y,
+                            region.max_m.x,
+                            region.max_m.y,
+                            region.max_m.z
+                        ));
+                        if let Some(c) = w.contact_mut(id) {
+                            c.approach_obstacles.push(region);
+                        }
+                        start_squeeze(&mut w, id, replans + 1)
+                    }
+                    _ => Ok(NodeStatus::Failure),
+                }
             }
             Some(Ok(())) => {
                 let verified = w.verification_names_target(id, threshold);
@@ -232,5 +323,23 @@ impl StatefulAction for VerifyBimanual {
         if let Some(h) = &self.handle {
             h.lock().bimanual = None;
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_touched_region_boxes_the_pressed_cells_from_the_table_grown_by_the_margin() {
+        let points = [Point3::new(0.30, 0.10, 0.07), Point3::new(0.34, 0.12, 0.09)];
+        let r = touched_region(&points, 0.01, 0.02);
+        let near = |a: &Point3<f64>, b: [f64; 3]| (a - Point3::from(b)).norm() < 1e-12;
+        assert!(near(&r.min_m, [0.28, 0.08, 0.01]), "{:?}", r.min_m);
+        assert!(near(&r.max_m, [0.36, 0.14, 0.11]), "{:?}", r.max_m);
+        assert_eq!(r.object, None);
+        // A touch below the table (noise) still gives a region above it.
+        let r = touched_region(&[Point3::new(0.3, 0.1, -0.01)], 0.0, 0.02);
+        assert!(r.max_m.z >= r.min_m.z && (r.max_m.z - 0.02).abs() < 1e-12);
     }
 }
