@@ -8,9 +8,8 @@ use handsight_robot::PerHand;
 use handsight_planning::{estimate_object_centre, PushConfig};
 use nalgebra::Point3;
 
-use crate::mission::on_hand;
 use crate::mission::{
-    BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle, MissionWorld,
+    on_hand, BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle, MissionWorld,
 };
 use crate::skills::VerificationSqueeze;
 use crate::tree::leaves::StatefulAction;
@@ -55,8 +54,9 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
     [c.x, c.y, c.z]
 }
 
-/// What a hand touched on its way as an obstacle: the pressed cells'
-/// (`points_m`, not empty) box grown by `margin_m` in the table plane and up, from the table.
+/// What a hand touched on its way as an obstacle: the box of the pressed
+/// cells' positions (`points_m`, not empty) grown by `margin_m` in the
+/// table plane and upward, from the table.
 fn touched_region(points_m: &[Point3<f64>], table_z_m: f64, margin_m: f64) -> CollisionRegion {
     let (lo, hi) = points_m.iter().fold(
         (
