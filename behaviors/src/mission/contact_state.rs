@@ -141,8 +141,14 @@ pub struct ContactState {
     /// (a push whose contact was too short for a window gives no record
     /// but still moved the object): the side the centre is estimated from.
     /// The contact's older points lie on the sides pushed before, where
-    /// the object no longer stands.
+    /// the object no longer stands. Set with [`ContactState::set_felt`].
     pub felt: PushTouch,
+    /// How many times contact points were added to it (additions of at
+    /// least one point).
+    pub point_additions: u64,
+    /// `point_additions` when `felt` was set: while the two are equal,
+    /// nothing has touched the contact since.
+    pub felt_at_addition: u64,
     /// Whether the end-of-search revisit has already taken it up.
     pub revisited: bool,
     /// How often a sweep met it again and took it up (undecided).
@@ -180,6 +186,8 @@ impl ContactState {
             grasp_centres_m: Vec::new(),
             push_touch: PushTouch::default(),
             felt: PushTouch::default(),
+            point_additions: 0,
+            felt_at_addition: 0,
             revisited: false,
             taken_up: 0,
             approach_obstacles: Vec::new(),
@@ -194,7 +202,7 @@ impl ContactState {
     pub fn last_side(&self, recent: usize) -> Option<FeltSide<'_>> {
         let last = self.pushes.last()?;
         let into = last.into_object()?;
-        if !self.felt.points_m.is_empty() && self.felt.points_m.last() == self.points_m.last() {
+        if !self.felt.points_m.is_empty() && self.felt_at_addition == self.point_additions {
             let into = self
                 .felt
                 .normal
@@ -274,11 +282,22 @@ impl ContactState {
 
     /// Adds contact points, keeping at most [`MAX_CONTACT_POINTS`].
     pub fn add_points(&mut self, points: impl IntoIterator<Item = Point3<f64>>) {
+        let before = self.points_m.len();
         self.points_m.extend(points);
+        if self.points_m.len() > before {
+            self.point_additions += 1;
+        }
         if self.points_m.len() > MAX_CONTACT_POINTS {
             let excess = self.points_m.len() - MAX_CONTACT_POINTS;
             self.points_m.drain(..excess);
         }
+    }
+
+    /// Sets what the latest touching push felt, as of the points added so
+    /// far (the push's own last points are added first).
+    pub fn set_felt(&mut self, touch: PushTouch) {
+        self.felt = touch;
+        self.felt_at_addition = self.point_additions;
     }
 
     /// The single-hand belief under `policy`: `max_confidence` keeps the
@@ -437,6 +456,37 @@ mod tests {
         let mut squeeze = record(3, 0, 0, 0.6);
         squeeze.direction = Vector3::zeros();
         assert_eq!(squeeze.into_object(), None);
+    }
+
+    #[test]
+    fn the_last_push_side_holds_until_anything_touches_the_contact_again() {
+        let side: Vec<_> = (0..5)
+            .map(|k| Point3::new(0.3, 0.01 * k as f64, 0.05))
+            .collect();
+        let mut c = ContactState::new(0, Hand::Right, vec![Point3::new(0.5, 0.5, 0.05)]);
+        let mut push = record(3, 0, 0, 0.6);
+        push.surface_normal = Some(Vector3::x());
+        c.pushes.push(push);
+        c.add_points(side.clone());
+        c.set_felt(PushTouch {
+            normal: Some(-Vector3::y()),
+            points_m: side.clone(),
+        });
+        let s = c.last_side(100).expect("a side");
+        assert_eq!(s.points_m, &side[..]);
+        assert!(
+            (s.into.into_inner() + Vector3::y()).norm() < 1e-12,
+            "the felt normal"
+        );
+        // Nothing added: still the felt side.
+        c.add_points(Vec::new());
+        assert_eq!(c.last_side(100).unwrap().points_m, &side[..]);
+        // A squeeze or a sweep touches it: the newest points and the
+        // push record's direction into the object.
+        c.add_points([Point3::new(0.3, 0.04, 0.05)]);
+        let s = c.last_side(3).unwrap();
+        assert_eq!(s.points_m.len(), 3);
+        assert!((s.into.into_inner() - Vector3::x()).norm() < 1e-12);
     }
 
     #[test]

@@ -253,7 +253,7 @@ fn step_arm<R>(
                             let touch = std::mem::take(&mut c.push_touch);
                             normal = touch.normal;
                             if !touch.points_m.is_empty() {
-                                c.felt = touch;
+                                c.set_felt(touch);
                             }
                         }
                     }
