@@ -137,11 +137,40 @@ impl SimTruth {
             .collect()
     }
 
+    /// The object counted as lifted between `start` and `end` (risen at
+    /// least [`LIFTED_RISE_M`]), and whether the target rose too: any
+    /// other object that rose (one carried up beside the target, or
+    /// instead of it) before the target, the highest risen first; `None`
+    /// when nothing rose.
+    fn lifted(
+        &self,
+        start: &GroundTruth,
+        end: &GroundTruth,
+        target: Label,
+    ) -> Option<(Label, bool)> {
+        let mut risen: Vec<(f64, Label)> = (0..end.objects.len().min(start.objects.len()))
+            .map(|i| {
+                let rise = end.objects[i].pose.translation.z - start.objects[i].pose.translation.z;
+                (rise, self.label_of(end, i))
+            })
+            .filter(|&(rise, _)| rise >= LIFTED_RISE_M)
+            .collect();
+        risen.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let with_target = risen.iter().any(|&(_, l)| l == target);
+        let counted = risen
+            .iter()
+            .find(|&&(_, l)| l != target)
+            .or(risen.first())
+            .map(|&(_, l)| l)?;
+        Some((counted, with_target))
+    }
+
     /// Fills `report.ground_truth` from the world at the start, when each
     /// contact was first classified (`contact_worlds`), as each
     /// verification grasp was planned (`grasps`) and now, and
-    /// turns a `retrieved` whose lifted object is not the target into
-    /// `wrong_object` (and one where nothing rose into `aborted`, saying so).
+    /// turns a `retrieved` that lifted any object but the target (instead
+    /// of it or along with it) into `wrong_object` (and one where nothing
+    /// rose into `aborted`, saying so).
     pub fn score(
         &self,
         report: &mut MissionReport,
@@ -152,18 +181,9 @@ impl SimTruth {
         target: Label,
     ) {
         let target_present = (0..start.objects.len()).any(|i| self.label_of(start, i) == target);
-        let lifted = (0..end.objects.len().min(start.objects.len()))
-            .filter(|&i| {
-                end.objects[i].pose.translation.z - start.objects[i].pose.translation.z
-                    >= LIFTED_RISE_M
-            })
-            .max_by(|&a, &b| {
-                let rise = |i: usize| {
-                    end.objects[i].pose.translation.z - start.objects[i].pose.translation.z
-                };
-                rise(a).total_cmp(&rise(b))
-            })
-            .map(|i| self.label_of(end, i));
+        let lifted = self.lifted(start, end, target);
+        let lifted_with_target = lifted.is_some_and(|(l, with_target)| l != target && with_target);
+        let lifted = lifted.map(|(l, _)| l);
         // A contact is the object near its estimated centre, or near where
         // its first push began (the hand touching it), in the world as it
         // was when the contact was first classified (pushes move objects),
@@ -215,10 +235,17 @@ impl SimTruth {
                 Some(l) => {
                     let n = self.class_name(l);
                     report.outcome = MissionOutcome::WrongObject;
-                    report.reason = format!(
-                        "lifted a {} {} (ground truth), not the target",
-                        n.weight, n.object
-                    );
+                    report.reason = if lifted_with_target {
+                        format!(
+                            "lifted a {} {} (ground truth) along with the target",
+                            n.weight, n.object
+                        )
+                    } else {
+                        format!(
+                            "lifted a {} {} (ground truth), not the target",
+                            n.weight, n.object
+                        )
+                    };
                 }
                 None => {
                     report.outcome = MissionOutcome::Aborted;
@@ -324,6 +351,59 @@ mod tests {
         assert!((errors[1].distance_m - 0.05).abs() < 1e-12);
         assert_eq!(errors[1].nearest.object, "mug");
         assert_eq!(errors[1].nearest.weight, "light");
+    }
+
+    #[test]
+    fn any_other_object_risen_counts_as_the_lift_even_beside_the_target() {
+        use handsight_sim::{ObjectTruth, WeightClass as SimWeight};
+        use nalgebra::Isometry3;
+        let truth = SimTruth {
+            class_names: vec!["tomato_soup_can".into(), "pudding_box".into()],
+            shapes: vec![ObjectShape::Sphere { radius_m: 0.03 }; 2],
+        };
+        let world = |can_z: f64, box_z: f64| GroundTruth {
+            objects: vec![
+                ObjectTruth {
+                    name: "tomato_soup_can".into(),
+                    weight: SimWeight::Light,
+                    mass_kg: 0.07,
+                    pose: Isometry3::translation(0.3, 0.0, can_z),
+                },
+                ObjectTruth {
+                    name: "pudding_box".into(),
+                    weight: SimWeight::Medium,
+                    mass_kg: 0.25,
+                    pose: Isometry3::translation(0.3, 0.07, box_z),
+                },
+            ],
+            ..GroundTruth::default()
+        };
+        let can = truth.label_of(&world(0.05, 0.04), 0);
+        let boxed = truth.label_of(&world(0.05, 0.04), 1);
+        let start = world(0.05, 0.04);
+        assert_eq!(truth.lifted(&start, &start, can), None);
+        assert_eq!(
+            truth.lifted(&start, &world(0.15, 0.04), can),
+            Some((can, true))
+        );
+        // Carried up beside the target, and higher than it or not.
+        assert_eq!(
+            truth.lifted(&start, &world(0.15, 0.12), can),
+            Some((boxed, true))
+        );
+        assert_eq!(
+            truth.lifted(&start, &world(0.12, 0.14), can),
+            Some((boxed, true))
+        );
+        assert_eq!(
+            truth.lifted(&start, &world(0.06, 0.14), can),
+            Some((boxed, false))
+        );
+        // A rise under 5 cm (tipped by a push) is no lift.
+        assert_eq!(
+            truth.lifted(&start, &world(0.15, 0.08), can),
+            Some((can, true))
+        );
     }
 
     #[test]

@@ -6,7 +6,8 @@
 use std::path::PathBuf;
 
 use handsight_behaviors::skills::{
-    robot_orientation, PathFollower, PushSkill, SkillStatus, SkillsConfig, VerificationSqueeze,
+    robot_orientation, GraspLiftHold, PathFollower, PushSkill, SkillStatus, SkillsConfig,
+    VerificationSqueeze,
 };
 use handsight_control::ControlConfig;
 use handsight_perception::{RepresentationConfig, WindowingConfig, CELLS};
@@ -362,4 +363,83 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
         robot.ground_truth().objects[0].pose.translation.vector - Vector3::new(0.3, 0.0, 0.05);
     assert!(moved.xy().norm() < 0.02, "box moved {moved:?}");
     let _ = EePose::identity();
+}
+
+/// Squeezes the 8 cm box of `mass_kg` at (0.3, 0) between both palms, then
+/// grips it with 4 N a hand, lifts and holds it, weighing it against
+/// `max_load_n`; returns the finished grasp and the robot.
+fn squeeze_and_lift(mass_kg: f64, max_load_n: f64) -> (GraspLiftHold, SimRobot) {
+    let config = SimConfig::with_seed(12);
+    let half_width = 0.04;
+    let scene = box_at_x_0_3(WeightClass::Medium, mass_kg, 2.0 * half_width, 0.5);
+    let mut robot = SimRobot::new(config, &scene).unwrap();
+    let skills = SkillsConfig::default();
+    let control = ControlConfig::default();
+    let repr = RepresentationConfig::default();
+    let gap = half_width + 0.015 + skills.pre_touch_gap_m;
+    let (left_q, right_q) = palms_facing_each_other();
+    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
+    let obs = robot.observe().unwrap();
+    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
+    let directions = PerHand::new(-Vector3::y(), Vector3::y());
+    let mut squeeze = VerificationSqueeze::new(
+        PerHand::new(
+            vec![at(gap + 0.05, left_q), at(gap, left_q)],
+            vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
+        ),
+        directions,
+        &control.grasp_closing,
+        &skills,
+        start,
+    )
+    .unwrap();
+    let (used, _) = run_squeeze(&mut robot, &mut squeeze, 30.0);
+    assert_eq!(squeeze.status(), &SkillStatus::Succeeded, "after {used} s");
+    let mut grasp = GraspLiftHold::new(
+        directions,
+        PerHand::new(4.0, 4.0),
+        squeeze.tare(),
+        &control.grasp_closing,
+        &skills,
+    )
+    .unwrap()
+    .with_max_load(max_load_n, squeeze.free_wrists_z_n());
+    drive(&mut robot, 30.0, |obs| {
+        let hands = grasp.step(obs, DT_S, &repr).unwrap();
+        (!grasp.status().is_finished()).then_some(Command {
+            hands,
+            gripper_width_m: None,
+        })
+    });
+    (grasp, robot)
+}
+
+#[test]
+fn a_lift_heavier_than_the_target_class_sets_the_object_down_and_lets_go() {
+    // 250 g (2.45 N) against a light target's 150 g + 0.5 N tolerance.
+    let light_bound_n = 0.150 * 9.81 + SkillsConfig::default().carried_load_tolerance_n;
+    let (grasp, robot) = squeeze_and_lift(0.25, light_bound_n);
+    let SkillStatus::Failed(why) = grasp.status() else {
+        panic!("weighed out: {:?}", grasp.status());
+    };
+    assert!(
+        why.contains("not the target") && why.contains("set down"),
+        "{why}"
+    );
+    let load = grasp.weighed_out_n().expect("weighed out");
+    assert!((load - 0.25 * 9.81).abs() < 0.5, "carried {load} N");
+    // Back on the table where it stood, and no hand touches it any more.
+    let truth = robot.ground_truth();
+    let z = truth.objects[0].pose.translation.z;
+    assert!((z - 0.05).abs() < 0.01, "box at z {z}");
+    for hand in Hand::BOTH {
+        let pressed: f64 = truth.hand_contacts_n[hand].iter().map(|(_, f)| f).sum();
+        assert!(pressed < 0.05, "{hand:?} still presses {pressed} N");
+    }
+    // Within its class's bound the same box is held.
+    let (grasp, robot) = squeeze_and_lift(0.25, 0.300 * 9.81 + 0.5);
+    assert_eq!(grasp.status(), &SkillStatus::Succeeded);
+    assert_eq!(grasp.weighed_out_n(), None);
+    let z = robot.ground_truth().objects[0].pose.translation.z;
+    assert!(z > 0.05 + 0.08, "held at z {z}");
 }

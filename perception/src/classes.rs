@@ -64,6 +64,18 @@ impl WeightClass {
         }
     }
 
+    /// The heaviest mass of the class, kg (its upper boundary belongs to
+    /// it); `None` for heavy, which has no bound. The negative class's is
+    /// 0: no object.
+    pub fn max_mass_kg(self) -> Option<f64> {
+        match self {
+            Self::None => Some(0.0),
+            Self::Light => Some(0.150),
+            Self::Medium => Some(0.300),
+            Self::Heavy => None,
+        }
+    }
+
     /// The lower-case name used in configs and reports.
     pub fn name(self) -> &'static str {
         match self {

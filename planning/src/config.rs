@@ -214,6 +214,13 @@ pub struct GraspConfig {
     pub min_approach_distance_m: f64,
     /// After releasing, the hands back off this far along the axis.
     pub retreat_distance_m: f64,
+    /// How far the grasp keeps its hands from a marked object's voxel
+    /// bounds (the sweeps keep `map.collision_margin_m`). Those bounds
+    /// already reach up to a voxel beyond the surface felt, and the
+    /// approach is force-guarded: a hand that touches something on its way
+    /// stops, and the grasp is re-planned around what it touched. 0: the
+    /// bounds themselves.
+    pub obstacle_margin_m: f64,
     /// Candidate grasp axes in the table plane are this far apart.
     pub axis_search_step_rad: f64,
     /// A grasp axis must have at least this lateral (y) component, so that
@@ -241,6 +248,7 @@ impl Default for GraspConfig {
             approach_distance_m: 0.10,
             min_approach_distance_m: 0.03,
             retreat_distance_m: 0.10,
+            obstacle_margin_m: 0.0,
             axis_search_step_rad: 5.0_f64.to_radians(),
             min_axis_lateral_component: 0.5,
             table_clearance_m: 0.01,
@@ -494,6 +502,12 @@ impl GraspConfig {
             "(0, grasp.approach_distance_m]",
         )?;
         non_negative("grasp.retreat_distance_m", self.retreat_distance_m)?;
+        check(
+            "grasp.obstacle_margin_m",
+            self.obstacle_margin_m,
+            (0.0..=0.1).contains(&self.obstacle_margin_m),
+            "[0, 0.1] m",
+        )?;
         check(
             "grasp.axis_search_step_rad",
             self.axis_search_step_rad,

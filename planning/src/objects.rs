@@ -180,7 +180,13 @@ impl VoxelMap {
     /// The collision regions of all non-target objects: each object's
     /// bounds grown by the collision margin on every side but the table.
     pub fn collision_regions(&self) -> Vec<CollisionRegion> {
-        let m = self.collision_margin_m;
+        self.collision_regions_with_margin(self.collision_margin_m)
+    }
+
+    /// [`VoxelMap::collision_regions`] with margin `m` (m, not negative)
+    /// instead of the map's: the grasp's own (`grasp.obstacle_margin_m`).
+    pub fn collision_regions_with_margin(&self, m: f64) -> Vec<CollisionRegion> {
+        let m = m.max(0.0);
         self.objects
             .iter()
             .filter(|o| !o.label.is_target)

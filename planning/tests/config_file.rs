@@ -55,3 +55,23 @@ fn a_shortest_approach_longer_than_the_approach_is_refused() {
         "{e}"
     );
 }
+
+#[test]
+fn a_grasp_obstacle_margin_out_of_range_is_refused() {
+    for bad in [-0.01, 0.2, f64::NAN] {
+        let mut config = PlanningConfig::default();
+        config.grasp.obstacle_margin_m = bad;
+        let e = config.validate().unwrap_err();
+        assert!(
+            matches!(
+                e,
+                PlanningError::InvalidConfig {
+                    field: "grasp.obstacle_margin_m",
+                    range: "[0, 0.1] m",
+                    ..
+                }
+            ),
+            "{bad}: {e}"
+        );
+    }
+}

@@ -310,6 +310,14 @@ fn a_non_target_object_becomes_a_collision_region_above_its_contacts() {
     assert!((r.max_m.z - (0.083 + 0.02)).abs() < 1e-12);
     assert!((r.min_m.x - (b.min_m.x - 0.02)).abs() < 1e-12);
     assert_eq!(r.min_m.z, 0.0);
+    // The grasp's own margin: the bounds themselves at 0, never shrunk.
+    for (margin, grown) in [(0.0, 0.0), (0.01, 0.01), (-0.05, 0.0)] {
+        let g = m.collision_regions_with_margin(margin)[0];
+        assert!((g.min_m.x - (b.min_m.x - grown)).abs() < 1e-12, "{margin}");
+        assert!((g.max_m.y - (b.max_m.y + grown)).abs() < 1e-12, "{margin}");
+        assert!((g.max_m.z - (b.max_m.z + grown)).abs() < 1e-12, "{margin}");
+        assert_eq!(g.min_m.z, 0.0);
+    }
     // A target is labelled but is no collision region.
     let t = box_contacts([0.41, -0.21], [0.02, 0.02], 0.05);
     m.integrate(&[TactileFrame {

@@ -356,6 +356,7 @@ pub(crate) mod fixtures {
             belief,
             verification,
             grasp_centres_m: Vec::new(),
+            weighed_out_n: None,
         }
     }
 

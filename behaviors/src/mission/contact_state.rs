@@ -158,6 +158,10 @@ pub struct ContactState {
     /// the table up): obstacles to its grasps from then on, which the map
     /// did not hold (nothing marked them).
     pub approach_obstacles: Vec<CollisionRegion>,
+    /// The load the wrists carried when it was lifted and weighed out of
+    /// the target's weight class, N (`skills.carried_load_tolerance_n`): it
+    /// is not the target, whatever the classifier said.
+    pub weighed_out_n: Option<f64>,
 }
 
 /// Contact points a centre estimate is made from (the newest).
@@ -191,6 +195,7 @@ impl ContactState {
             revisited: false,
             taken_up: 0,
             approach_obstacles: Vec::new(),
+            weighed_out_n: None,
         }
     }
 

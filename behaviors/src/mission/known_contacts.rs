@@ -106,7 +106,7 @@ impl MissionWorld {
         let rt = &self.spec.runtime;
         // Taken up again at most `max_repushes` times (a contact whose push
         // is refused each time, e.g. at the table's edge, is not met forever).
-        if c.taken_up >= rt.max_repushes.max(1) {
+        if c.taken_up >= rt.max_repushes.max(1) || c.weighed_out_n.is_some() {
             return false;
         }
         let verdict = c

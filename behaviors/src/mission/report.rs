@@ -104,6 +104,10 @@ pub struct ContactReport {
     /// (world, m).
     #[serde(default)]
     pub grasp_centres_m: Vec<[f64; 3]>,
+    /// The load the wrists carried when a lift weighed it out of the
+    /// target's weight class (it was set down again), N.
+    #[serde(default)]
+    pub weighed_out_n: Option<f64>,
 }
 
 /// How far a verification grasp's centre lay from the nearest object's

@@ -81,6 +81,7 @@ pub(super) fn build<R: Robot>(m: &Mission<R>, wall_time_s: f64) -> MissionReport
                 .flatten()
                 .map(|b| confidence(&b, names)),
             grasp_centres_m: c.grasp_centres_m.iter().map(|p| [p.x, p.y, p.z]).collect(),
+            weighed_out_n: c.weighed_out_n,
         });
     }
     let identified = w.identified.and_then(|id| {

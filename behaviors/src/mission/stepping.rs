@@ -111,6 +111,11 @@ fn step_bimanual<R>(
                     SkillStatus::Failed(r) => {
                         let r = r.clone();
                         task.outcome = Some(Err(r.clone()));
+                        if let Some(load) = g.weighed_out_n() {
+                            if let Some(c) = w.contact_mut(id) {
+                                c.weighed_out_n = Some(load);
+                            }
+                        }
                         w.note(format!("grasp of contact {id}: {r}"));
                     }
                     SkillStatus::Running => {}

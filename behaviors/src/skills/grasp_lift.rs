@@ -17,7 +17,20 @@ enum Phase {
     Lifting,
     Holding,
     Held,
+    /// Weighed out of the target's class: going back down, grip held.
+    SettingDown,
+    /// Set down: both hands back off along their closing directions.
+    Releasing,
 }
+
+/// A weighed-out object is let go this high above where it was gripped, m
+/// (a drop it does not feel, and the hands never press it into the table).
+pub const SET_DOWN_HEIGHT_M: f64 = 0.005;
+
+/// How far each hand backs off a set-down object, along its closing
+/// direction, m: clear of it, so that the hands' next moves leave it where
+/// it stands.
+pub const RELEASE_DISTANCE_M: f64 = 0.03;
 
 /// Grasp with the allocated force, lift, hold.
 ///
@@ -30,6 +43,13 @@ enum Phase {
 /// (the hands press something, each other or the object's rim, that did
 /// not come up with them: skin contact alone cannot tell).
 ///
+/// With [`GraspLiftHold::with_max_load`], a load over that bound after the
+/// hold (not the target's weight class) sets the object down again, grip
+/// held, to `SET_DOWN_HEIGHT_M` (5 mm) over where it was gripped; both
+/// hands then back off `RELEASE_DISTANCE_M` (3 cm) along their closing
+/// directions, and the grasp fails ([`GraspLiftHold::weighed_out_n`] says
+/// by how much).
+///
 /// The load is the change of the two wrists' summed vertical force (world
 /// frame), the mean over the hold against the mean over the second half of
 /// the grip's settling: each sensor's bias cancels, and its noise averages
@@ -37,6 +57,7 @@ enum Phase {
 #[derive(Clone, Debug)]
 pub struct GraspLiftHold {
     closers: PerHand<GraspClosing>,
+    directions: PerHand<Vector3<f64>>,
     grip_force_n: PerHand<f64>,
     threshold_n: f64,
     skills: SkillsConfig,
@@ -54,6 +75,12 @@ pub struct GraspLiftHold {
     gripping_z: (f64, usize),
     holding_z: (f64, usize),
     carried_load_n: Option<f64>,
+    max_load_n: Option<f64>,
+    free_wrists_z_n: Option<f64>,
+    /// The load weighed against `max_load_n`, N (after the hold).
+    weighed_n: Option<f64>,
+    /// Why the object is being set down (weighed out), until it is down.
+    setting_down: Option<String>,
 }
 
 impl GraspLiftHold {
@@ -77,6 +104,7 @@ impl GraspLiftHold {
         }
         Ok(Self {
             closers,
+            directions: directions.map(|_, d| d.normalize()),
             grip_force_n,
             threshold_n: closing.contact_threshold_n,
             skills: skills.clone(),
@@ -92,7 +120,26 @@ impl GraspLiftHold {
             gripping_z: (0.0, 0),
             holding_z: (0.0, 0),
             carried_load_n: None,
+            max_load_n: None,
+            free_wrists_z_n: None,
+            weighed_n: None,
+            setting_down: None,
         })
+    }
+
+    /// This grasp, weighing what it lifted: a load over `max_load_n` (N)
+    /// after the hold is not the target. The load weighed is the wrists'
+    /// summed vertical force holding against `free_wrists_z_n` (N, the
+    /// same with the hands free on their way in,
+    /// [`crate::skills::VerificationSqueeze::free_wrists_z_n`]), not
+    /// against the grip on the table, when it is known: a hand pressing
+    /// the table or a neighbour while gripping lightens that reading (a
+    /// light can alone read 2.67 N against it, 0.72 N against the free
+    /// hands); else [`GraspLiftHold::carried_load_n`].
+    pub fn with_max_load(mut self, max_load_n: f64, free_wrists_z_n: Option<f64>) -> Self {
+        self.max_load_n = Some(max_load_n);
+        self.free_wrists_z_n = free_wrists_z_n;
+        self
     }
 
     /// One cycle: the command for both hands.
@@ -109,20 +156,35 @@ impl GraspLiftHold {
             ));
         }
         self.phase_s += dt_s;
+        if self.phase == Phase::Releasing {
+            let speed = self.skills.lift_speed_m_per_s;
+            if self.phase_s * speed >= RELEASE_DISTANCE_M {
+                self.status = SkillStatus::Failed(self.setting_down.take().unwrap_or_default());
+                return Ok(PerHand::new(
+                    HandCommand::Twist(Twist::zero()),
+                    HandCommand::Twist(Twist::zero()),
+                ));
+            }
+            let away = |d: Vector3<f64>| {
+                HandCommand::Twist(Twist {
+                    linear: -d * speed,
+                    angular: Vector3::zeros(),
+                })
+            };
+            return Ok(PerHand::new(
+                away(self.directions.left),
+                away(self.directions.right),
+            ));
+        }
         let mean_z = 0.5 * (obs.hands.left.pose.position_m.z + obs.hands.right.pose.position_m.z);
         let start_z = *self.start_z_m.get_or_insert(mean_z);
         self.lifted_m = mean_z - start_z;
         let lift = match self.phase {
             Phase::Lifting => self.skills.lift_speed_m_per_s,
+            Phase::SettingDown => -self.skills.lift_speed_m_per_s,
             _ => 0.0,
         };
-        let wrists_z: f64 = Hand::BOTH
-            .iter()
-            .map(|h| {
-                let o = &obs.hands[*h];
-                (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
-            })
-            .sum();
+        let wrists_z = super::squeeze::wrists_world_z_n(obs);
         match self.phase {
             Phase::Gripping if self.phase_s >= 0.5 * self.skills.grip_settle_s => {
                 self.gripping_z.0 += wrists_z;
@@ -154,6 +216,16 @@ impl GraspLiftHold {
                 self.below_s[hand] = 0.0;
             }
             if self.below_s[hand] > self.skills.lost_contact_s {
+                if self.setting_down.is_some() {
+                    // Down on the table, or slipped out on the way: either
+                    // way it is no longer held; the hands back off.
+                    self.phase = Phase::Releasing;
+                    self.phase_s = 0.0;
+                    return Ok(PerHand::new(
+                        HandCommand::Twist(Twist::zero()),
+                        HandCommand::Twist(Twist::zero()),
+                    ));
+                }
                 self.status = SkillStatus::Failed(format!(
                     "{} hand lost contact while {} (below {} N for {:.2} s)",
                     hand.name(),
@@ -201,15 +273,38 @@ impl GraspLiftHold {
                     let carried = mean(self.gripping_z) - mean(self.holding_z);
                     self.carried_load_n = Some(carried);
                     let min = self.skills.min_carried_load_n;
-                    self.status = if carried >= min {
-                        SkillStatus::Succeeded
-                    } else {
-                        SkillStatus::Failed(format!(
+                    let weighed = self
+                        .free_wrists_z_n
+                        .map_or(carried, |free| free - mean(self.holding_z));
+                    self.weighed_n = Some(weighed);
+                    self.status = match self.max_load_n {
+                        _ if carried < min => SkillStatus::Failed(format!(
                             "the wrists carry {carried:.3} N more holding than gripping, below \
                              skills.min_carried_load_n = {min} N: the object did not come up"
-                        ))
+                        )),
+                        Some(max) if weighed > max => {
+                            self.phase = Phase::SettingDown;
+                            self.phase_s = 0.0;
+                            self.setting_down = Some(format!(
+                                "the wrists carry {weighed:.3} N more holding than free, over the \
+                                 target's weight class's {max:.3} N: not the target (or not it \
+                                 alone); set down again"
+                            ));
+                            SkillStatus::Running
+                        }
+                        _ => SkillStatus::Succeeded,
                     };
                 }
+            }
+            Phase::SettingDown
+                if self.lifted_m <= SET_DOWN_HEIGHT_M
+                    || self.phase_s
+                        > self.skills.timeout_s(
+                            self.skills.lift_height_m / self.skills.lift_speed_m_per_s,
+                        ) =>
+            {
+                self.phase = Phase::Releasing;
+                self.phase_s = 0.0;
             }
             _ => {}
         }
@@ -234,6 +329,15 @@ impl GraspLiftHold {
     /// The weight the wrists took up by the lift, N (after the hold).
     pub fn carried_load_n(&self) -> Option<f64> {
         self.carried_load_n
+    }
+
+    /// The load carried, N, when it was over [`GraspLiftHold::with_max_load`]'s
+    /// bound (the object was set down again).
+    pub fn weighed_out_n(&self) -> Option<f64> {
+        match (self.weighed_n, self.max_load_n) {
+            (Some(load), Some(max)) if load > max => Some(load),
+            _ => None,
+        }
     }
 
     /// The allocated grip force per hand, N.

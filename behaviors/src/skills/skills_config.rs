@@ -81,6 +81,14 @@ pub struct SkillsConfig {
     /// wrists' noise, 0.05 N a frame, averages to under 0.005 N over the
     /// hold).
     pub min_carried_load_n: f64,
+    /// A lifted object is weighed against the target's weight class: a load
+    /// more than this above the class's heaviest (light 150 g, 1.47 N;
+    /// medium 300 g, 2.94 N; heavy has no bound) is not the target, or
+    /// not it alone (a neighbour came up with it). It is set down again,
+    /// N. A light can read 0.14 to 0.80 N of its true 0.69 N over 100
+    /// holds (a grip that lets it rest on the table reads less), so the
+    /// check is one-sided.
+    pub carried_load_tolerance_n: f64,
     /// A sweeping hand whose wrist force (world frame) is this far from
     /// its free-sweep baseline is blocked by something its skin does not
     /// feel (the wrist end and the box's edges carry no cells): it holds
@@ -118,6 +126,7 @@ impl Default for SkillsConfig {
             guard_wrist_force_n: 28.0,
             approach_touch_force_n: 1.0,
             min_carried_load_n: 0.05,
+            carried_load_tolerance_n: 0.5,
             sweep_block_force_n: 8.0,
         }
     }
@@ -154,6 +163,11 @@ impl SkillsConfig {
                 1000.0,
             ),
             ("min_carried_load_n", self.min_carried_load_n, 100.0),
+            (
+                "carried_load_tolerance_n",
+                self.carried_load_tolerance_n,
+                100.0,
+            ),
             ("sweep_block_force_n", self.sweep_block_force_n, 1000.0),
         ];
         for (name, v, max) in positive {

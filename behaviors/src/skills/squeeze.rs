@@ -43,6 +43,10 @@ pub struct VerificationSqueeze {
     closing_timeout_s: f64,
     contact_force_n: PerHand<f64>,
     tare: PerHand<Wrench>,
+    /// Sum and count of the wrists' summed world-z force over the
+    /// approach's frames with both hands past their transit, touching
+    /// nothing.
+    free_wrists_z: (f64, usize),
     centre_check: Option<CentreCheck>,
     approach_touch: Option<ApproachTouch>,
 }
@@ -118,6 +122,7 @@ impl VerificationSqueeze {
             closing_timeout_s: skills.timeout_s(closing_nominal_s),
             contact_force_n: PerHand::default(),
             tare: PerHand::default(),
+            free_wrists_z: (0.0, 0),
             centre_check: None,
             approach_touch: None,
         })
@@ -216,6 +221,16 @@ impl VerificationSqueeze {
                         "{} hand stopped on its way to the grasp: {why}",
                         hand.name()
                     )));
+                }
+                // Weigh the free hands on the way down and in (upright hands
+                // differ by yaw only, so each sensor's bias adds the same
+                // to the world-z sum as while lifting).
+                if Hand::BOTH
+                    .into_iter()
+                    .all(|h| self.paths[h].reached() >= 2 && !touched(&obs.hands[h], &self.skills))
+                {
+                    self.free_wrists_z.0 += wrists_world_z_n(obs);
+                    self.free_wrists_z.1 += 1;
                 }
                 for hand in Hand::BOTH {
                     // A hand that touches something on the way (the object
@@ -377,6 +392,16 @@ impl VerificationSqueeze {
         self.tare
     }
 
+    /// The two wrists' summed vertical force (world frame, N) with the
+    /// hands free: its mean over the approach's frames from above the
+    /// approach poses down and in, both hands touching nothing (`None`
+    /// without such a frame). The hands' own weight, which a lift is
+    /// weighed against.
+    pub fn free_wrists_z_n(&self) -> Option<f64> {
+        let (sum, n) = self.free_wrists_z;
+        (n > 0).then(|| sum / n as f64)
+    }
+
     /// The step it is at: approaching, closing, recording or holding.
     pub fn phase_name(&self) -> &'static str {
         match self.phase {
@@ -391,4 +416,15 @@ impl VerificationSqueeze {
     pub fn touching(&self) -> bool {
         matches!(self.phase, Phase::Recording | Phase::Holding)
     }
+}
+
+/// The two wrists' summed vertical force, world frame, N.
+pub fn wrists_world_z_n(obs: &Observation) -> f64 {
+    Hand::BOTH
+        .iter()
+        .map(|h| {
+            let o = &obs.hands[*h];
+            (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
+        })
+        .sum()
 }

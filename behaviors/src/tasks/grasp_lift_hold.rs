@@ -17,7 +17,12 @@ use super::task_context::{contact_port, need, read_contact};
 /// - FAILURE: no squeeze to take over, a hand lost contact (slip), the
 ///   lift timed out, or the wrists carry too little weight after the hold
 ///   (the hands came up without the object); both hands stop where they
-///   are.
+///   are. Or the wrists carry more than the target's weight class allows
+///   (its heaviest mass plus `skills.carried_load_tolerance_n`; heavy has
+///   no bound): the object is set down again, grip held to 5 mm over where
+///   it was gripped, then the hands stop. The contact is then decided, not
+///   the target (`ContactState::weighed_out_n`: marked, never revisited).
+///   The tree's `retrieved` comes only after this check.
 /// - RUNNING: gripping, lifting or holding.
 /// - halted: both hands stop where they are; the grip is held (the hands
 ///   do not move apart).
@@ -56,6 +61,15 @@ impl StatefulAction for GraspLiftHold {
             &w.spec.runtime.skills,
         )
         .map_err(|e| NodeError::new(format!("GraspLiftHold: {e}")))?;
+        let free_z = squeeze.free_wrists_z_n();
+        let skill = match w.spec.target.weight.max_mass_kg() {
+            Some(kg) => skill.with_max_load(
+                kg * w.spec.control.grasp_load.gravity_m_per_s2
+                    + w.spec.runtime.skills.carried_load_tolerance_n,
+                free_z,
+            ),
+            None => skill,
+        };
         w.bimanual = Some(BimanualTask {
             contact: id,
             kind: BimanualKind::GraspLift(Box::new(skill)),

@@ -10,7 +10,8 @@ use super::task_context::need;
 /// A single-hand decision that is confidently wrong loses the target for
 /// good in paper 003's flow: it is marked and flown over. Once the search
 /// is over without the target, this picks, among the contacts not yet
-/// revisited, the one whose evidence (every push's voted posterior and the
+/// revisited (nor weighed out of the target's class by a lift), the one
+/// whose evidence (every push's voted posterior and the
 /// verification's, multiplied) gives the target (object and weight) the
 /// most probability, if at least `runtime.min_revisit_probability`, and
 /// at most `runtime.max_revisits` contacts per mission. The tree then
@@ -50,7 +51,11 @@ impl SyncAction for PickRevisit {
             return Ok(false);
         }
         let mut best: Option<(f64, u32)> = None;
-        for c in w.contacts.iter().filter(|c| !c.revisited) {
+        for c in w
+            .contacts
+            .iter()
+            .filter(|c| !c.revisited && c.weighed_out_n.is_none())
+        {
             let p = c.target_probability(&target, &fusion);
             if p >= rt.min_revisit_probability && best.is_none_or(|(b, _)| p > b) {
                 best = Some((p, c.id));

@@ -78,9 +78,11 @@ fn touched_region(points_m: &[Point3<f64>], table_z_m: f64, margin_m: f64) -> Co
 
 /// Plans contact `id`'s grasp from the hands' poses now and starts the
 /// squeeze (RUNNING), or notes why there is no feasible grasp (FAILURE).
-/// Obstacles: the map's collision regions (less the candidate's own marks,
-/// marks centred within `same_object_radius_m` of it and `negative` ones)
-/// and what hands touched on their way to its earlier grasps.
+/// Obstacles: the map's marked objects, grown by `grasp.obstacle_margin_m`
+/// (0: the guarded approach re-plans on a touch, so it need not keep the
+/// sweeps' margin), less the candidate's own marks, marks centred within
+/// `same_object_radius_m` of it and `negative` ones; and what hands touched
+/// on their way to its earlier grasps.
 fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStatus, NodeError> {
     let c = w
         .contact(id)
@@ -102,7 +104,7 @@ fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStat
     };
     let mut regions: Vec<_> = w
         .map
-        .collision_regions()
+        .collision_regions_with_margin(w.spec.planning.grasp.obstacle_margin_m)
         .into_iter()
         .filter(|r| {
             r.object
