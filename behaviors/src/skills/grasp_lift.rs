@@ -7,7 +7,7 @@ use handsight_perception::RepresentationConfig;
 use handsight_robot::{Hand, HandCommand, Observation, PerHand, Twist, Wrench};
 use nalgebra::Vector3;
 
-use super::hand_frames::hand_measurement;
+use super::hand_frames::{hand_measurement, wrists_world_z_n};
 use super::{SkillStatus, SkillsConfig};
 use crate::mission::MissionError;
 
@@ -184,7 +184,7 @@ impl GraspLiftHold {
             Phase::SettingDown => -self.skills.lift_speed_m_per_s,
             _ => 0.0,
         };
-        let wrists_z = super::squeeze::wrists_world_z_n(obs);
+        let wrists_z = wrists_world_z_n(obs);
         match self.phase {
             Phase::Gripping if self.phase_s >= 0.5 * self.skills.grip_settle_s => {
                 self.gripping_z.0 += wrists_z;

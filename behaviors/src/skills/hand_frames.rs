@@ -8,7 +8,7 @@
 
 use handsight_control::HandMeasurement;
 use handsight_perception::{skin_wrenches, RepresentationConfig};
-use handsight_robot::{HandObservation, Wrench};
+use handsight_robot::{Hand, HandObservation, Observation, Wrench};
 use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::mission::MissionError;
@@ -116,4 +116,15 @@ mod tests {
         let back = planner_pose(&robot_pose(&p));
         assert!((back.to_homogeneous() - p.to_homogeneous()).norm() < 1e-12);
     }
+}
+
+/// The two wrists' summed vertical force, world frame, N.
+pub fn wrists_world_z_n(obs: &Observation) -> f64 {
+    Hand::BOTH
+        .iter()
+        .map(|h| {
+            let o = &obs.hands[*h];
+            (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
+        })
+        .sum()
 }

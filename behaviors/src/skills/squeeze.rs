@@ -11,7 +11,7 @@ use handsight_robot::{EePose, Hand, HandCommand, Observation, PerHand, Twist, Wr
 use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 
 use super::force_guard::{guard_crossed, max_cell_force_n, touched};
-use super::hand_frames::{hand_measurement, robot_orientation, skin_tare};
+use super::hand_frames::{hand_measurement, robot_orientation, skin_tare, wrists_world_z_n};
 use super::{PathFollower, SkillStatus, SkillsConfig, Trajectory};
 use crate::mission::MissionError;
 
@@ -416,15 +416,4 @@ impl VerificationSqueeze {
     pub fn touching(&self) -> bool {
         matches!(self.phase, Phase::Recording | Phase::Holding)
     }
-}
-
-/// The two wrists' summed vertical force, world frame, N.
-pub fn wrists_world_z_n(obs: &Observation) -> f64 {
-    Hand::BOTH
-        .iter()
-        .map(|h| {
-            let o = &obs.hands[*h];
-            (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
-        })
-        .sum()
 }
