@@ -95,6 +95,17 @@ pub fn skin_tare(
     Ok(-skin_wrenches(&gated, representation)?.force)
 }
 
+/// The two wrists' summed vertical force, world frame, N.
+pub fn wrists_world_z_n(obs: &Observation) -> f64 {
+    Hand::BOTH
+        .iter()
+        .map(|h| {
+            let o = &obs.hands[*h];
+            (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
+        })
+        .sum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -116,15 +127,4 @@ mod tests {
         let back = planner_pose(&robot_pose(&p));
         assert!((back.to_homogeneous() - p.to_homogeneous()).norm() < 1e-12);
     }
-}
-
-/// The two wrists' summed vertical force, world frame, N.
-pub fn wrists_world_z_n(obs: &Observation) -> f64 {
-    Hand::BOTH
-        .iter()
-        .map(|h| {
-            let o = &obs.hands[*h];
-            (o.pose.to_isometry().rotation * o.wrist_wrench.force).z
-        })
-        .sum()
 }
