@@ -285,15 +285,16 @@ fn a_squeeze_with_nothing_between_the_palms_stops_before_the_hands_press_each_ot
     assert!(peak_n < skills.approach_touch_force_n, "peak {peak_n} N");
 }
 
-#[test]
-fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands() {
+/// Squeezes an 8 cm wide box of `mass_kg` at (0.3, 0) between both palms,
+/// closing along -y (left) and +y (right); the squeeze has succeeded.
+/// Returns the robot, the squeeze (still holding) and the time it took.
+fn squeezed_box(mass_kg: f64) -> (SimRobot, VerificationSqueeze, f64) {
     let config = SimConfig::with_seed(12);
     let half_width = 0.04;
-    let scene = box_at_x_0_3(WeightClass::Medium, 0.2, 2.0 * half_width, 0.5);
+    let scene = box_at_x_0_3(WeightClass::Medium, mass_kg, 2.0 * half_width, 0.5);
     let mut robot = SimRobot::new(config, &scene).unwrap();
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
-    let repr = RepresentationConfig::default();
     let gap = half_width + 0.015 + skills.pre_touch_gap_m;
     let (left_q, right_q) = palms_facing_each_other();
     let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
@@ -315,6 +316,13 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
     .with_centre(Point3::new(0.3, 0.0, 0.065), 0.015);
     let (used, _) = run_squeeze(&mut robot, &mut squeeze, 30.0);
     assert_eq!(squeeze.status(), &SkillStatus::Succeeded, "after {used} s");
+    (robot, squeeze, used)
+}
+
+#[test]
+fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands() {
+    let (mut robot, mut squeeze, used) = squeezed_box(0.2);
+    let repr = RepresentationConfig::default();
     let frames = squeeze.trajectory().frames().len();
     let f = squeeze.contact_force_n();
     eprintln!(
@@ -369,34 +377,12 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
 /// grips it with 4 N a hand, lifts and holds it, weighing it against
 /// `max_load_n`; returns the finished grasp and the robot.
 fn squeeze_and_lift(mass_kg: f64, max_load_n: f64) -> (GraspLiftHold, SimRobot) {
-    let config = SimConfig::with_seed(12);
-    let half_width = 0.04;
-    let scene = box_at_x_0_3(WeightClass::Medium, mass_kg, 2.0 * half_width, 0.5);
-    let mut robot = SimRobot::new(config, &scene).unwrap();
+    let (mut robot, squeeze, _) = squeezed_box(mass_kg);
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
     let repr = RepresentationConfig::default();
-    let gap = half_width + 0.015 + skills.pre_touch_gap_m;
-    let (left_q, right_q) = palms_facing_each_other();
-    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
-    let obs = robot.observe().unwrap();
-    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
-    let directions = PerHand::new(-Vector3::y(), Vector3::y());
-    let mut squeeze = VerificationSqueeze::new(
-        PerHand::new(
-            vec![at(gap + 0.05, left_q), at(gap, left_q)],
-            vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
-        ),
-        directions,
-        &control.grasp_closing,
-        &skills,
-        start,
-    )
-    .unwrap();
-    let (used, _) = run_squeeze(&mut robot, &mut squeeze, 30.0);
-    assert_eq!(squeeze.status(), &SkillStatus::Succeeded, "after {used} s");
     let mut grasp = GraspLiftHold::new(
-        directions,
+        PerHand::new(-Vector3::y(), Vector3::y()),
         PerHand::new(4.0, 4.0),
         squeeze.tare(),
         &control.grasp_closing,
