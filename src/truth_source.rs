@@ -235,17 +235,13 @@ impl SimTruth {
                 Some(l) => {
                     let n = self.class_name(l);
                     report.outcome = MissionOutcome::WrongObject;
-                    report.reason = if lifted_with_target {
-                        format!(
-                            "lifted a {} {} (ground truth) along with the target",
-                            n.weight, n.object
-                        )
+                    let how = if lifted_with_target {
+                        " along with the target"
                     } else {
-                        format!(
-                            "lifted a {} {} (ground truth), not the target",
-                            n.weight, n.object
-                        )
+                        ", not the target"
                     };
+                    report.reason =
+                        format!("lifted a {} {} (ground truth){how}", n.weight, n.object);
                 }
                 None => {
                     report.outcome = MissionOutcome::Aborted;

@@ -150,20 +150,14 @@ impl GraspLiftHold {
         representation: &RepresentationConfig,
     ) -> Result<PerHand<HandCommand>, MissionError> {
         if matches!(self.status, SkillStatus::Failed(_)) {
-            return Ok(PerHand::new(
-                HandCommand::Twist(Twist::zero()),
-                HandCommand::Twist(Twist::zero()),
-            ));
+            return Ok(both_still());
         }
         self.phase_s += dt_s;
         if self.phase == Phase::Releasing {
             let speed = self.skills.lift_speed_m_per_s;
             if self.phase_s * speed >= RELEASE_DISTANCE_M {
                 self.status = SkillStatus::Failed(self.setting_down.take().unwrap_or_default());
-                return Ok(PerHand::new(
-                    HandCommand::Twist(Twist::zero()),
-                    HandCommand::Twist(Twist::zero()),
-                ));
+                return Ok(both_still());
             }
             let away = |d: Vector3<f64>| {
                 HandCommand::Twist(Twist {
@@ -221,10 +215,7 @@ impl GraspLiftHold {
                     // way it is no longer held; the hands back off.
                     self.phase = Phase::Releasing;
                     self.phase_s = 0.0;
-                    return Ok(PerHand::new(
-                        HandCommand::Twist(Twist::zero()),
-                        HandCommand::Twist(Twist::zero()),
-                    ));
+                    return Ok(both_still());
                 }
                 self.status = SkillStatus::Failed(format!(
                     "{} hand lost contact while {} (below {} N for {:.2} s)",
@@ -237,10 +228,7 @@ impl GraspLiftHold {
                     self.threshold_n,
                     self.below_s[hand]
                 ));
-                return Ok(PerHand::new(
-                    HandCommand::Twist(Twist::zero()),
-                    HandCommand::Twist(Twist::zero()),
-                ));
+                return Ok(both_still());
             }
         }
         match self.phase {
@@ -349,4 +337,12 @@ impl GraspLiftHold {
     pub fn contact_force_n(&self) -> PerHand<f64> {
         self.contact_force_n
     }
+}
+
+/// Both hands commanded to stand still (zero twist).
+fn both_still() -> PerHand<HandCommand> {
+    PerHand::new(
+        HandCommand::Twist(Twist::zero()),
+        HandCommand::Twist(Twist::zero()),
+    )
 }

@@ -85,9 +85,8 @@ pub struct SkillsConfig {
     /// more than this above the class's heaviest (light 150 g, 1.47 N;
     /// medium 300 g, 2.94 N; heavy has no bound) is not the target, or
     /// not it alone (a neighbour came up with it). It is set down again,
-    /// N. A light can read 0.14 to 0.80 N of its true 0.69 N over 100
-    /// holds (a grip that lets it rest on the table reads less), so the
-    /// check is one-sided.
+    /// N. The check is one-sided: a grip that lets the object rest on the
+    /// table reads less than it weighs.
     pub carried_load_tolerance_n: f64,
     /// A sweeping hand whose wrist force (world frame) is this far from
     /// its free-sweep baseline is blocked by something its skin does not

@@ -20,7 +20,7 @@ use super::task_context::{contact_port, need, read_contact};
 ///   are. Or the wrists carry more than the target's weight class allows
 ///   (its heaviest mass plus `skills.carried_load_tolerance_n`; heavy has
 ///   no bound): the object is set down again, grip held to 5 mm over where
-///   it was gripped, then the hands stop. The contact is then decided, not
+///   it was gripped, then both hands back off 3 cm and stop. The contact is then decided, not
 ///   the target (`ContactState::weighed_out_n`: marked, never revisited).
 ///   The tree's `retrieved` comes only after this check.
 /// - RUNNING: gripping, lifting or holding.
