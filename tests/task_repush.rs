@@ -40,3 +40,39 @@ fn low_confidence_leads_to_repushes_never_more_than_three() {
         handsight_behaviors::mission::MissionOutcome::Retrieved
     );
 }
+
+/// A can standing on the line where the arms' regions meet: going round
+/// it, a hand reaches over the split (planning `push.repush_reach_m`),
+/// so it is pushed from the other arm's side too, not only from its own.
+#[test]
+fn a_can_on_the_arms_split_is_re_pushed_from_across_the_split() {
+    let run = common::run_mission("split_repush", "task-split-repush");
+    let r = &run.report;
+    assert!(!r.contacts.is_empty(), "{}: {}", r.reason, run.stderr);
+    // The split is y = 0 (configs/missions/planning_sim.toml: the map's
+    // y from -0.4 to 0.4, split_fraction 0.5); the right arm searches
+    // y < 0. A sweep keeps the hand in its region and a first push starts
+    // where the sweep met the can, so a push starting 2 cm across the
+    // split comes from going round.
+    let across: Vec<_> = r
+        .contacts
+        .iter()
+        .flat_map(|c| &c.pushes)
+        .filter(|p| match p.hand {
+            handsight_robot::Hand::Right => p.start_m[1] > 0.02,
+            handsight_robot::Hand::Left => p.start_m[1] < -0.02,
+        })
+        .collect();
+    assert!(
+        !across.is_empty(),
+        "no push from across the split: {:?}",
+        r.contacts
+            .iter()
+            .map(|c| c
+                .pushes
+                .iter()
+                .map(|p| (p.hand, p.start_m))
+                .collect::<Vec<_>>())
+            .collect::<Vec<_>>()
+    );
+}

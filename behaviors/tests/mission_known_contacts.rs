@@ -49,6 +49,7 @@ fn push(object: usize, weight: WeightClass, confidence: f64) -> PushRecord {
         windows: 3,
     };
     PushRecord {
+        hand: Some(Hand::Right),
         start_m: Vector3::new(0.15, -0.15, 0.06),
         direction: Vector3::x(),
         surface_normal: None,

@@ -125,19 +125,19 @@
     <Condition ID="IsConfident">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
       <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
-      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; uniform prior)</input_port>
+      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; the classifier's training prior counted once)</input_port>
     </Condition>
     <Condition ID="IsTarget">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
       <input_port name="threshold" type="double" default="{confidence_threshold}">tau_cls: object confidence (max softmax probability) needed, in (0, 1]</input_port>
-      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; uniform prior)</input_port>
+      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; the classifier's training prior counted once)</input_port>
     </Condition>
     <Condition ID="IsUndecided">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
     </Condition>
     <Action ID="MarkNonTarget">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
-      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; uniform prior)</input_port>
+      <input_port name="evidence_policy" type="std::string" default="{evidence_policy}">how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; the classifier's training prior counted once)</input_port>
     </Action>
     <Action ID="PickRevisit">
       <output_port name="contact" type="int">the contact to revisit (the likeliest target)</output_port>

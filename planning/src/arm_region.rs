@@ -43,6 +43,22 @@ pub struct ArmRegion {
     pub table_z_m: f64,
 }
 
+impl ArmRegion {
+    /// Its table-plane box (`[min, max]`) grown by `reach_m` on every side,
+    /// then cut to `within` (`[min, max]`, e.g. the workspace box less a
+    /// margin). Disjoint from `within` on an axis, the box is empty there
+    /// (its min above its max): no point is inside.
+    pub fn grown_xy_m(&self, reach_m: f64, within: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+        let [lo, hi] = within;
+        let mut out = [[0.0; 2]; 2];
+        for k in 0..2 {
+            out[0][k] = (self.min_xy_m[k] - reach_m).max(lo[k]);
+            out[1][k] = (self.max_xy_m[k] + reach_m).min(hi[k]);
+        }
+        out
+    }
+}
+
 impl VoxelMap {
     /// The region an arm searches. The right arm gets `iy < split`, the left
     /// arm the rest: together they tile the map without overlap.

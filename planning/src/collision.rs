@@ -56,6 +56,25 @@ impl CollisionRegion {
             .try_for_each(|(i, r)| r.validate(&format!("collision region {i}")))
     }
 
+    /// A column round `centre_m`: the square of half-width `half_width_m`
+    /// in the table plane, from `floor_z_m` up to `top_z_m` (e.g. the
+    /// other hand and the arm above it, which nothing passes over).
+    pub fn column(centre_m: &Point3<f64>, half_width_m: f64, floor_z_m: f64, top_z_m: f64) -> Self {
+        Self {
+            min_m: Point3::new(
+                centre_m.x - half_width_m,
+                centre_m.y - half_width_m,
+                floor_z_m,
+            ),
+            max_m: Point3::new(
+                centre_m.x + half_width_m,
+                centre_m.y + half_width_m,
+                top_z_m,
+            ),
+            object: None,
+        }
+    }
+
     /// The region's top.
     pub fn height_m(&self) -> f64 {
         self.max_m.z

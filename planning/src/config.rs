@@ -181,6 +181,15 @@ pub struct PushConfig {
     /// assumed when only one side has been touched (not in the paper: a
     /// typical radius of the tabletop objects).
     pub assumed_object_radius_m: f64,
+    /// How far past its own search region a hand going round an object
+    /// (a re-push, or a first push moved to another side) may take its
+    /// centre: over the split into the other arm's region, or past the
+    /// map's edge over the table's margin; never out of the workspace box,
+    /// nor into the other hand. Not in the paper, whose regions are
+    /// simply distinct: with 0, an object near the split can be pushed
+    /// only from its own arm's side (in 200 learned missions, re-pushes
+    /// of half the contacts were refused, mostly at the split).
+    pub repush_reach_m: f64,
 }
 
 impl Default for PushConfig {
@@ -196,6 +205,7 @@ impl Default for PushConfig {
             repush_standoff_m: 0.02,
             arc_step_rad: 0.1,
             assumed_object_radius_m: 0.04,
+            repush_reach_m: 0.08,
         }
     }
 }
@@ -486,7 +496,13 @@ impl PushConfig {
             self.arc_step_rad > 0.0 && self.arc_step_rad <= 1.0,
             "(0, 1] rad",
         )?;
-        non_negative("push.assumed_object_radius_m", self.assumed_object_radius_m)
+        non_negative("push.assumed_object_radius_m", self.assumed_object_radius_m)?;
+        check(
+            "push.repush_reach_m",
+            self.repush_reach_m,
+            (0.0..=0.3).contains(&self.repush_reach_m),
+            "[0, 0.3] m",
+        )
     }
 }
 

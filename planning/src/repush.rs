@@ -57,11 +57,11 @@ pub struct SideRejections {
     pub used: u32,
     /// Its push would move the object's centre out of its area.
     pub object_out: u32,
-    /// Its back-off, arc or push leaves the allowed area (the arm's
-    /// region), both ways round.
+    /// Its back-off, arc or push leaves the allowed area (e.g. the arm's
+    /// region grown by `repush_reach_m`), both ways round.
     pub outside_allowed: u32,
-    /// Inside, but the hand would touch a collision region both ways
-    /// round.
+    /// Inside, but the hand would touch a collision region (a marked
+    /// object, the other hand) both ways round.
     pub collides: u32,
 }
 
@@ -69,8 +69,8 @@ impl std::fmt::Display for SideRejections {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         write!(
             f,
-            "sides used {}, pushing the object out {}, leaving the arm's region {}, \
-             blocked by a marked region {}",
+            "sides used {}, pushing the object out {}, leaving the arm's reach {}, \
+             blocked {}",
             self.used, self.object_out, self.outside_allowed, self.collides
         )
     }
@@ -168,7 +168,8 @@ impl RepushPlanner {
     /// The next re-push from the hand at `hand_m` round the object centre
     /// `centre_m` (its current estimate), avoiding `regions` and, if given,
     /// keeping the hand centre inside the table-plane box `allowed_xy_m`
-    /// (`[min, max]`, e.g. the arm's search region).
+    /// (`[min, max]`, e.g. the arm's search region grown by
+    /// `repush_reach_m`, [`ArmRegion::grown_xy_m`](crate::ArmRegion::grown_xy_m)).
     pub fn next(
         &mut self,
         hand_m: &Point3<f64>,

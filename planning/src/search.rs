@@ -325,9 +325,13 @@ impl ArmSearch {
                 out.push(self.work[i]);
             }
         }
+        // At the lanes' end: their last point, from which gap passes go.
+        // (Progress is summed from re-planned stretches' arc lengths and
+        // may pass the end by rounding: compared with a tolerance, else a
+        // re-plan there planned nothing, gap passes included.)
         if out.is_empty() {
             if let Some(last) = self.work.last() {
-                if s <= *self.work_s.last().unwrap_or(&0.0) {
+                if s <= *self.work_s.last().unwrap_or(&0.0) + 1e-9 {
                     out.push(*last);
                 }
             }

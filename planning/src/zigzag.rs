@@ -114,14 +114,14 @@ pub fn lane_layout(region: &ArmRegion, cfg: &PlanningConfig) -> LaneLayout {
         (span / nominal - 1e-9).ceil().max(1.0) as usize
     };
     let spacing_m = if gaps == 0 { 0.0 } else { span / gaps as f64 };
-    // The right arm starts at its outer (minimum y) edge, the left at its
-    // outer (maximum y) edge; both finish at the split.
-    let lanes_y_m = (0..=gaps)
-        .map(|k| match region.arm {
-            Arm::Right => y_lo + k as f64 * spacing_m,
-            Arm::Left => y_hi - k as f64 * spacing_m,
-        })
-        .collect();
+    // Both arms step across y the same way (towards -y): the left from its
+    // outer edge to the split, the right from the split to its outer edge.
+    // The hands stay a region apart, so they sweep the lanes either side of
+    // the split at different times. Mirrored (both finishing at the
+    // split), the hands swept those lanes side by side, their edges
+    // touching, and an object standing on the split was pushed along
+    // between them with each hand taking its touch for the other hand.
+    let lanes_y_m = (0..=gaps).map(|k| y_hi - k as f64 * spacing_m).collect();
     LaneLayout {
         lanes_y_m,
         x_range_m,

@@ -56,22 +56,37 @@ fn a_shortest_approach_longer_than_the_approach_is_refused() {
     );
 }
 
+/// Each of `bad` set by `set` is refused with an error naming `field`
+/// and its allowed `range`.
+fn assert_refused(field: &str, range: &str, bad: &[f64], set: impl Fn(&mut PlanningConfig, f64)) {
+    for &v in bad {
+        let mut config = PlanningConfig::default();
+        set(&mut config, v);
+        match config.validate() {
+            Err(PlanningError::InvalidConfig {
+                field: f, range: r, ..
+            }) => assert_eq!((f, r), (field, range), "{v}"),
+            other => panic!("{field} = {v}: {other:?}"),
+        }
+    }
+}
+
 #[test]
 fn a_grasp_obstacle_margin_out_of_range_is_refused() {
-    for bad in [-0.01, 0.2, f64::NAN] {
-        let mut config = PlanningConfig::default();
-        config.grasp.obstacle_margin_m = bad;
-        let e = config.validate().unwrap_err();
-        assert!(
-            matches!(
-                e,
-                PlanningError::InvalidConfig {
-                    field: "grasp.obstacle_margin_m",
-                    range: "[0, 0.1] m",
-                    ..
-                }
-            ),
-            "{bad}: {e}"
-        );
-    }
+    assert_refused(
+        "grasp.obstacle_margin_m",
+        "[0, 0.1] m",
+        &[-0.01, 0.2, f64::NAN],
+        |c, v| c.grasp.obstacle_margin_m = v,
+    );
+}
+
+#[test]
+fn a_re_push_reach_out_of_range_is_refused() {
+    assert_refused(
+        "push.repush_reach_m",
+        "[0, 0.3] m",
+        &[-0.01, 0.31, f64::NAN],
+        |c, v| c.push.repush_reach_m = v,
+    );
 }

@@ -3,8 +3,8 @@
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use handsight_planning::{
-    plan_push, CollisionRegion, HandShape, NormalSource, PushConfig, RepushOutcome, RepushPlanner,
-    SideRejections,
+    plan_push, Arm, ArmRegion, CollisionRegion, HandShape, NormalSource, PushConfig, RepushOutcome,
+    RepushPlanner, SideRejections,
 };
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
@@ -282,4 +282,97 @@ fn a_re_push_that_would_push_the_object_out_of_its_area_is_skipped() {
         sides.iter().all(|s| angle_between(*s, -FRAC_PI_2) > 1e-6),
         "the -y side was used: {sides:?}"
     );
+}
+
+#[test]
+fn a_box_on_the_arms_split_is_re_pushed_from_the_far_side_within_the_reach_not_into_the_other_hand()
+{
+    let cfg = PushConfig::default();
+    // The right arm's region ends at the split y = 0.055, half a centimetre
+    // past the box's centre line once the first push (from -y) has moved
+    // it 5 cm.
+    let region = ArmRegion {
+        arm: Arm::Right,
+        iy_begin: 0,
+        iy_end: 22,
+        min_xy_m: [0.3, -0.4],
+        max_xy_m: [0.9, 0.055],
+        table_z_m: 0.0,
+    };
+    let workspace = [[0.0, -0.55], [1.0, 0.55]];
+    let (hand, contacts) = box_side([0.0, -1.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    let shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    let centre = Point3::new(0.6, 0.05, 0.085);
+    let re_push_sides = |area: [[f64; 2]; 2], regions: &[CollisionRegion]| {
+        let mut planner =
+            RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg).unwrap();
+        let mut sides = Vec::new();
+        loop {
+            match planner
+                .next(&first.end_m, &centre, regions, Some(area))
+                .unwrap()
+            {
+                RepushOutcome::Planned(plan) => sides.push(plan.side_rad.to_degrees().round()),
+                other => return (sides, other),
+            }
+        }
+    };
+    // Within the region alone the far (+y) side is out of reach.
+    let (sides, end) = re_push_sides(region.grown_xy_m(0.0, workspace), &[]);
+    assert_eq!(sides.len(), 2, "{sides:?}");
+    assert_eq!(
+        end,
+        RepushOutcome::NoFreeSide(SideRejections {
+            used: 2,
+            outside_allowed: 1,
+            ..SideRejections::default()
+        })
+    );
+    // Reaching 8 cm over the split, it is the third re-push.
+    let reach = region.grown_xy_m(cfg.repush_reach_m, workspace);
+    assert_boxes_close(reach, [[0.22, -0.48], [0.98, 0.135]]);
+    let (sides, end) = re_push_sides(reach, &[]);
+    assert_eq!(sides.len(), 3, "{sides:?}");
+    assert!(sides.iter().any(|s| (s - 90.0).abs() < 1e-9), "{sides:?}");
+    assert_eq!(end, RepushOutcome::LimitReached);
+    // With the other hand standing there, that side is blocked.
+    let other_hand = CollisionRegion::column(&Point3::new(0.6, 0.19, 0.085), 0.07, 0.0, 1.0);
+    let (sides, end) = re_push_sides(reach, &[other_hand]);
+    assert_eq!(sides.len(), 2, "{sides:?}");
+    assert_eq!(
+        end,
+        RepushOutcome::NoFreeSide(SideRejections {
+            used: 2,
+            collides: 1,
+            ..SideRejections::default()
+        })
+    );
+}
+
+#[test]
+fn a_region_grown_by_the_reach_is_cut_to_the_workspace() {
+    let region = ArmRegion {
+        arm: Arm::Left,
+        iy_begin: 20,
+        iy_end: 40,
+        min_xy_m: [0.0, 0.0],
+        max_xy_m: [0.6, 0.4],
+        table_z_m: 0.0,
+    };
+    let workspace = [[-0.02, -0.52], [0.77, 0.45]];
+    assert_boxes_close(
+        region.grown_xy_m(0.08, workspace),
+        [[-0.02, -0.08], [0.68, 0.45]],
+    );
+    // A workspace that misses the region leaves nothing inside.
+    let [lo, hi] = region.grown_xy_m(0.0, [[0.7, 0.0], [0.9, 0.4]]);
+    assert!(lo[0] > hi[0]);
+}
+
+fn assert_boxes_close(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) {
+    let close = (0..2).all(|i| (0..2).all(|k| (a[i][k] - b[i][k]).abs() < 1e-12));
+    assert!(close, "{a:?} != {b:?}");
 }

@@ -558,3 +558,42 @@ fn after_the_path_ends_replanning_with_the_map_covers_what_it_still_lacks() {
         other => panic!("expected done, got {other:?}"),
     }
 }
+
+#[test]
+fn after_replans_on_the_way_the_lanes_end_still_replans_over_what_is_unknown() {
+    // Progress along the lanes is summed from each re-planned stretch's arc
+    // lengths and may pass the lanes' end by rounding; a re-plan there must
+    // still plan gap passes, not nothing.
+    let c = cfg();
+    // Re-planning every 5, 7 or 13 waypoints four times ended it past the
+    // end without the tolerance (found by trying 5 to 259).
+    for every in [5, 7, 13] {
+        let mut m = map();
+        label_box(&mut m, [0.55, 0.25], [0.04, 0.03], 0.09, false);
+        let mut s = ArmSearch::new(&m, Arm::Left, &c).unwrap();
+        let mut from = None;
+        for _ in 0..4 {
+            from = run_for(&mut s, &mut m, from, every).1.or(from);
+            s.replan(&from.unwrap(), &m.collision_regions()).unwrap();
+        }
+        run(&mut s, &mut m, from);
+        let hand = s.waypoints().last().unwrap().position_m;
+        let cleared = m
+            .clear_region(
+                &Point3::new(0.70, 0.05, 0.0),
+                &Point3::new(0.80, 0.12, 0.16),
+            )
+            .unwrap();
+        assert!(cleared > 0);
+        s.replan_with_map(&hand, &m).unwrap();
+        assert!(
+            s.next_pose().is_some(),
+            "re-planned every {every} waypoints"
+        );
+        run(&mut s, &mut m, Some(hand));
+        match s.status(&m) {
+            SearchStatus::Done { coverage } => assert_eq!(coverage.fraction(), 1.0),
+            other => panic!("re-planned every {every} waypoints: {other:?}"),
+        }
+    }
+}

@@ -15,6 +15,8 @@ use super::MissionError;
 /// One classified push (or the verification squeeze).
 #[derive(Clone, Debug)]
 pub struct PushRecord {
+    /// The hand that pushed; `None` for the verification squeeze (both).
+    pub hand: Option<Hand>,
     /// Hand position when the push began, m.
     pub start_m: Vector3<f64>,
     /// Push direction (unit, world; zero for verification).
@@ -430,6 +432,7 @@ mod tests {
         let posteriors = vec![p; n];
         let vote = *majority_vote(&posteriors).vote().expect("windows");
         PushRecord {
+            hand: Some(Hand::Left),
             start_m: Vector3::zeros(),
             direction: Vector3::x(),
             surface_normal: None,

@@ -50,7 +50,7 @@ pub(super) fn build<R: Robot>(m: &Mission<R>, wall_time_s: f64) -> MissionReport
             .filter_map(|p| {
                 let b = Belief::of_vote(&p.vote).ok()?;
                 Some(PushReport {
-                    hand: c.hand,
+                    hand: p.hand.unwrap_or(c.hand),
                     start_m: [p.start_m.x, p.start_m.y, p.start_m.z],
                     normal: [-p.direction.x, -p.direction.y, -p.direction.z],
                     decision: confidence(&b, names),

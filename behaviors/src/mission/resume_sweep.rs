@@ -4,6 +4,7 @@
 //! is (e.g. inside the margin of the object just met), to a height that
 //! clears every marked object.
 
+use handsight_planning::SearchStatus;
 use handsight_robot::Hand;
 use nalgebra::{Isometry3, Point3, Translation3};
 
@@ -40,7 +41,14 @@ impl MissionWorld {
         let arm = search.arm_mut(arm_of(hand));
         let mut lift_first = None;
         let mut stopped = None;
-        if !arm.status(map).is_finished() && arm.replan_with_map(&here, map).is_err() {
+        // An arm whose path had ended short of full coverage (`Exhausted`)
+        // re-plans too: the map may now show more to sweep (an object met
+        // again and marked where it stands leaves its old place unswept).
+        let sweeps_on = !matches!(
+            arm.status(map),
+            SearchStatus::Done { .. } | SearchStatus::Stopped { .. }
+        );
+        if sweeps_on && arm.replan_with_map(&here, map).is_err() {
             match arm.replan_with_map(&lifted, map) {
                 Ok(()) => {
                     let up =

@@ -72,6 +72,7 @@ fn step_bimanual<R>(
                             id,
                             BeliefStage::Verification,
                             &trajectory,
+                            None,
                             nalgebra::Vector3::zeros(),
                             nalgebra::Vector3::zeros(),
                             None,
@@ -268,6 +269,7 @@ fn step_arm<R>(
                             id,
                             BeliefStage::SingleHand,
                             &t,
+                            Some(hand),
                             start,
                             direction,
                             normal,
@@ -293,6 +295,7 @@ fn classify<R>(
     id: u32,
     stage: BeliefStage,
     trajectory: &crate::skills::Trajectory,
+    hand: Option<Hand>,
     start_m: nalgebra::Vector3<f64>,
     direction: nalgebra::Vector3<f64>,
     surface_normal: Option<nalgebra::Vector3<f64>>,
@@ -321,6 +324,7 @@ fn classify<R>(
         )));
     };
     let record = PushRecord {
+        hand,
         start_m,
         direction,
         surface_normal,

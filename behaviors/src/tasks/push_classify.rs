@@ -13,7 +13,7 @@ use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
 use super::arm_task_poll::{halt_arm_task, poll_arm_task};
-use super::repush::reposition_to;
+use super::repush::{going_round_limits, reposition_to};
 use super::task_context::{contact_port, hand_port, need, read_contact, read_hand};
 
 /// Plans the push of eq. 3 from the contact points met (about 5 cm along
@@ -138,10 +138,8 @@ impl StatefulAction for PushClassify {
         };
         let other = match centre {
             Some(centre) => {
-                let regions = w.map.collision_regions();
-                let region = w.map.arm_region(arm_of(hand));
-                let allowed = Some([region.min_xy_m, region.max_xy_m]);
-                planner.first_from_another_side(&here, &centre, &regions, allowed)
+                let (area, regions) = going_round_limits(&w, hand);
+                planner.first_from_another_side(&here, &centre, &regions, Some(area))
             }
             None => Ok(RepushOutcome::NoFreeSide(Default::default())),
         };

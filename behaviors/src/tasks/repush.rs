@@ -1,16 +1,57 @@
 //! `Repush`: go round the object and push it again on a new side.
 
-use handsight_planning::{RepushOutcome, RepushPlan};
-use handsight_robot::EePose;
+use handsight_planning::{CollisionRegion, RepushOutcome, RepushPlan};
+use handsight_robot::{EePose, Hand};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion};
 
-use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle, CENTRE_POINTS};
+use crate::mission::{
+    arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle, MissionWorld, CENTRE_POINTS,
+};
 use crate::skills::{PathFollower, SkillsConfig};
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
 use super::arm_task_poll::{halt_arm_task, poll_arm_task};
+use super::push_classify::WORKSPACE_MARGIN_M;
 use super::task_context::{contact_port, hand_port, need, read_contact, read_hand};
+
+/// How far a hand going round an object keeps from the other hand's
+/// footprint, m.
+const OTHER_HAND_CLEARANCE_M: f64 = 0.02;
+
+/// What `hand` going round an object (a re-push, or a first push moved to
+/// another side) keeps to: the table-plane box for its centre, its arm's
+/// region grown by `planning.push.repush_reach_m` (over the split, past
+/// the map's edge) and cut to the workspace box less
+/// [`WORKSPACE_MARGIN_M`]; and the obstacles, the map's collision regions
+/// and a column round the other hand (its footprint turned any way about
+/// z, plus [`OTHER_HAND_CLEARANCE_M`], from the table up past its arm).
+/// A sweeping other hand that moves in meanwhile holds still while it
+/// senses this one (the sweep's rule for the other hand near).
+pub(super) fn going_round_limits(
+    w: &MissionWorld,
+    hand: Hand,
+) -> ([[f64; 2]; 2], Vec<CollisionRegion>) {
+    let limits = &w.spec.limits;
+    let (lo, hi) = (limits.workspace_min_m, limits.workspace_max_m);
+    let m = WORKSPACE_MARGIN_M;
+    let workspace = [[lo[0] + m, lo[1] + m], [hi[0] - m, hi[1] - m]];
+    let area = w
+        .map
+        .arm_region(arm_of(hand))
+        .grown_xy_m(w.spec.planning.push.repush_reach_m, workspace);
+    let half = w.spec.planning.hand.half_extents_m;
+    let other = w.hand_point(hand.other());
+    let column = CollisionRegion::column(
+        &other,
+        half[0].hypot(half[1]) + OTHER_HAND_CLEARANCE_M,
+        w.table_z_m(),
+        other.z + half[2] + 1.0,
+    );
+    let mut obstacles = w.map.collision_regions();
+    obstacles.push(column);
+    (area, obstacles)
+}
 
 /// The arm task that moves the hand (now at `pose`, held at `orientation`)
 /// along `plan`'s way round the object to its push's start, at transit
@@ -79,8 +120,7 @@ impl StatefulAction for Repush {
         let mut w = need(&self.handle, "Repush")?.lock();
         let here = w.hand_point(hand);
         let orientation = w.observation.hands[hand].pose.orientation;
-        let regions = w.map.collision_regions();
-        let region = w.map.arm_region(arm_of(hand));
+        let (area, regions) = going_round_limits(&w, hand);
         let planning = w.spec.planning.clone();
         let skills = w.spec.runtime.skills.clone();
         let Some(c) = w.contact_mut(id) else {
@@ -97,8 +137,7 @@ impl StatefulAction for Repush {
             ));
             return Ok(NodeStatus::Failure);
         };
-        let allowed = Some([region.min_xy_m, region.max_xy_m]);
-        let plan = match planner.next(&here, &centre, &regions, allowed) {
+        let plan = match planner.next(&here, &centre, &regions, Some(area)) {
             Ok(RepushOutcome::Planned(plan)) => plan,
             other => {
                 let why = match other {

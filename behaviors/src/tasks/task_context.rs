@@ -40,7 +40,7 @@ pub fn contact_port() -> PortSpec {
 pub fn policy_port() -> PortSpec {
     PortSpec::input::<String>(
         "evidence_policy",
-        "how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; uniform prior)",
+        "how pushes combine: max_confidence (paper 003: the most confident push) | fused (product of the pushes' posteriors, each its windows' mean; the classifier's training prior counted once)",
     )
     .default_value("{evidence_policy}")
 }
