@@ -533,13 +533,7 @@ fn after_the_path_ends_replanning_with_the_map_covers_what_it_still_lacks() {
     run(&mut s, &mut m, None);
     assert!(matches!(s.status(&m), SearchStatus::Done { .. }));
     // A push moved something: a patch away from the box is unknown again.
-    let cleared = m
-        .clear_region(
-            &Point3::new(0.70, 0.05, 0.0),
-            &Point3::new(0.80, 0.12, 0.16),
-        )
-        .unwrap();
-    assert!(cleared > 0);
+    clear_a_patch_away_from_the_box(&mut m);
     assert!(matches!(s.status(&m), SearchStatus::Exhausted { .. }));
     let hand = s.waypoints().last().unwrap().position_m;
     s.replan_with_map(&hand, &m).unwrap();
@@ -553,10 +547,7 @@ fn after_the_path_ends_replanning_with_the_map_covers_what_it_still_lacks() {
         .unwrap();
     assert_smooth(&s.waypoints()[from..], c.zigzag.max_ramp_slope);
     run(&mut s, &mut m, Some(hand));
-    match s.status(&m) {
-        SearchStatus::Done { coverage } => assert_eq!(coverage.fraction(), 1.0),
-        other => panic!("expected done, got {other:?}"),
-    }
+    assert_fully_covered(&s, &m, "after the re-plan");
 }
 
 #[test]
@@ -578,22 +569,33 @@ fn after_replans_on_the_way_the_lanes_end_still_replans_over_what_is_unknown() {
         }
         run(&mut s, &mut m, from);
         let hand = s.waypoints().last().unwrap().position_m;
-        let cleared = m
-            .clear_region(
-                &Point3::new(0.70, 0.05, 0.0),
-                &Point3::new(0.80, 0.12, 0.16),
-            )
-            .unwrap();
-        assert!(cleared > 0);
+        clear_a_patch_away_from_the_box(&mut m);
         s.replan_with_map(&hand, &m).unwrap();
         assert!(
             s.next_pose().is_some(),
             "re-planned every {every} waypoints"
         );
         run(&mut s, &mut m, Some(hand));
-        match s.status(&m) {
-            SearchStatus::Done { coverage } => assert_eq!(coverage.fraction(), 1.0),
-            other => panic!("re-planned every {every} waypoints: {other:?}"),
-        }
+        assert_fully_covered(&s, &m, &format!("re-planned every {every} waypoints"));
+    }
+}
+
+/// Makes a patch beside the box (`label_box` at [0.55, 0.25]) unknown
+/// again, as a push that moved something does.
+fn clear_a_patch_away_from_the_box(m: &mut VoxelMap) {
+    let cleared = m
+        .clear_region(
+            &Point3::new(0.70, 0.05, 0.0),
+            &Point3::new(0.80, 0.12, 0.16),
+        )
+        .unwrap();
+    assert!(cleared > 0);
+}
+
+/// The search ended `Done` with every reachable voxel explored.
+fn assert_fully_covered(s: &ArmSearch, m: &VoxelMap, what: &str) {
+    match s.status(m) {
+        SearchStatus::Done { coverage } => assert_eq!(coverage.fraction(), 1.0, "{what}"),
+        other => panic!("{what}: expected done, got {other:?}"),
     }
 }

@@ -103,9 +103,10 @@ fn step_bimanual<R>(
                 match g.status() {
                     SkillStatus::Succeeded => {
                         task.outcome = Some(Ok(()));
-                        if let Some(load) = g.carried_load_n() {
+                        if let (Some(load), Some(weighed)) = (g.carried_load_n(), g.weighed_n()) {
                             w.note(format!(
-                                "grasp of contact {id}: the wrists carry {load:.3} N more holding"
+                                "grasp of contact {id}: the wrists carry {load:.3} N more holding \
+                                 than gripping, {weighed:.3} N more than free"
                             ));
                         }
                     }

@@ -319,6 +319,13 @@ impl GraspLiftHold {
         self.carried_load_n
     }
 
+    /// The load weighed after the hold, N: against the free hands when
+    /// [`GraspLiftHold::with_max_load`] gave their reading, else against
+    /// the grip on the table ([`GraspLiftHold::carried_load_n`]).
+    pub fn weighed_n(&self) -> Option<f64> {
+        self.weighed_n
+    }
+
     /// The load carried, N, when it was over [`GraspLiftHold::with_max_load`]'s
     /// bound (the object was set down again).
     pub fn weighed_out_n(&self) -> Option<f64> {
