@@ -5,9 +5,6 @@ use handsight_planning::{
 };
 
 use crate::mission::{arm_of, inside_workspace, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
-
-/// How far inside the workspace box a push must end, m.
-pub const WORKSPACE_MARGIN_M: f64 = 0.03;
 use crate::skills::PushSkill;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -15,6 +12,9 @@ use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 use super::arm_task_poll::{halt_arm_task, poll_arm_task};
 use super::repush::{going_round_limits, reposition_to};
 use super::task_context::{contact_port, hand_port, need, read_contact, read_hand};
+
+/// How far inside the workspace box a push must end, m.
+pub const WORKSPACE_MARGIN_M: f64 = 0.03;
 
 /// Plans the push of eq. 3 from the contact points met (about 5 cm along
 /// `-n`, in the table plane), starts the push skill on `hand` and, once it

@@ -2,8 +2,8 @@
 #![allow(dead_code)]
 
 use handsight_planning::{
-    ArmSearch, HandSweep, ObjectLabel, PathPoint, PlanningConfig, ProximityRay, TactileFrame,
-    VoxelMap,
+    ArmSearch, CollisionRegion, HandSweep, ObjectLabel, PathPoint, PlanningConfig, ProximityRay,
+    TactileFrame, VoxelMap,
 };
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
@@ -128,4 +128,43 @@ pub fn run_for(
         steps += 1;
     }
     (steps, last)
+}
+
+/// The planner's default hand box half extents (x palm normal, y width, z up), m.
+pub const HAND: [f64; 3] = [0.02, 0.045, 0.08];
+
+/// Independent check (no parry): sampled every millimetre, the hand box
+/// never overlaps a region's box below the region's top.
+pub fn assert_clear_of(path: &[PathPoint], regions: &[CollisionRegion]) {
+    for (i, w) in path.windows(2).enumerate() {
+        let (a, b) = (w[0].position_m, w[1].position_m);
+        let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
+        for k in 0..=n {
+            let p = a + (b - a) * (k as f64 / n as f64);
+            for r in regions {
+                let overlap_xy = p.x + HAND[0] > r.min_m.x
+                    && p.x - HAND[0] < r.max_m.x
+                    && p.y + HAND[1] > r.min_m.y
+                    && p.y - HAND[1] < r.max_m.y;
+                assert!(
+                    !overlap_xy || p.z - HAND[2] >= r.max_m.z,
+                    "segment {i} enters {r:?} at {p:?}"
+                );
+            }
+        }
+    }
+}
+
+/// Heights are continuous and no steeper than the configured slope (with
+/// the cosine ramp's pi/2 peak factor already inside the bound).
+pub fn assert_smooth(path: &[PathPoint], max_slope: f64) {
+    for w in path.windows(2) {
+        let (a, b) = (w[0].position_m, w[1].position_m);
+        let run = ((b.x - a.x).powi(2) + (b.y - a.y).powi(2)).sqrt();
+        let rise = (b.z - a.z).abs();
+        assert!(
+            rise <= max_slope * run + 1e-9,
+            "rise {rise} over run {run} at {a:?}"
+        );
+    }
 }
