@@ -427,6 +427,11 @@ impl LoadedMission {
             tree_path,
             tree_id: file.tree_id.clone(),
             target,
+            target_mass_kg: catalogue.object[target.object]
+                .weights
+                .iter()
+                .find(|v| weight_of_sim(v.class) == target.weight)
+                .map(|v| v.mass_kg),
             class_names: catalogue.object.iter().map(|o| o.name.clone()).collect(),
             evidence_policy: file.evidence_policy,
             limits: file.limits.clone(),

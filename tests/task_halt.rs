@@ -85,6 +85,7 @@ fn a_halt_in_the_middle_leaves_no_hand_moving() {
             object: 0,
             weight: WeightClass::Light,
         },
+        target_mass_kg: None,
         class_names: names.clone(),
         evidence_policy: FusionRule::MaxConfidence,
         limits: SafetyLimits::default(),

@@ -49,6 +49,7 @@ fn mission() -> Mission<SimRobot> {
         tree_path: configs.join("trees/retrieve.xml"),
         tree_id: None,
         target: Label::new(0, WeightClass::Light).unwrap(),
+        target_mass_kg: None,
         class_names: catalogue.object.iter().map(|o| o.name.clone()).collect(),
         evidence_policy: FusionRule::MaxConfidence,
         limits: SafetyLimits::default(),

@@ -6,11 +6,11 @@
 use std::path::PathBuf;
 
 use handsight_behaviors::skills::{
-    robot_orientation, GraspLiftHold, PathFollower, PushSkill, SkillStatus, SkillsConfig,
-    VerificationSqueeze,
+    robot_orientation, GraspLiftHold, LoadWindow, PathFollower, PushSkill, SkillStatus,
+    SkillsConfig, VerificationSqueeze,
 };
 use handsight_control::ControlConfig;
-use handsight_perception::{RepresentationConfig, WindowingConfig, CELLS};
+use handsight_perception::{RepresentationConfig, WeightClass as Class, WindowingConfig, CELLS};
 use handsight_robot::{Command, EePose, Hand, HandCommand, PerHand, Robot};
 use handsight_sim::{Catalogue, ObjectShape, Placement, Scene, SimConfig, SimRobot, WeightClass};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -375,8 +375,8 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
 
 /// Squeezes the 8 cm box of `mass_kg` at (0.3, 0) between both palms, then
 /// grips it with 4 N a hand, lifts and holds it, weighing it against
-/// `max_load_n`; returns the finished grasp and the robot.
-fn squeeze_and_lift(mass_kg: f64, max_load_n: f64) -> (GraspLiftHold, SimRobot) {
+/// `window`; returns the finished grasp and the robot.
+fn squeeze_and_lift(mass_kg: f64, window: LoadWindow) -> (GraspLiftHold, SimRobot) {
     let (mut robot, squeeze, _) = squeezed_box(mass_kg);
     let skills = SkillsConfig::default();
     let control = ControlConfig::default();
@@ -389,7 +389,7 @@ fn squeeze_and_lift(mass_kg: f64, max_load_n: f64) -> (GraspLiftHold, SimRobot) 
         &skills,
     )
     .unwrap()
-    .with_max_load(max_load_n, squeeze.free_wrists_z_n());
+    .with_expected_load(window, squeeze.free_wrists_z_n());
     drive(&mut robot, 30.0, |obs| {
         let hands = grasp.step(obs, DT_S, &repr).unwrap();
         (!grasp.status().is_finished()).then_some(Command {
@@ -400,21 +400,13 @@ fn squeeze_and_lift(mass_kg: f64, max_load_n: f64) -> (GraspLiftHold, SimRobot) 
     (grasp, robot)
 }
 
-#[test]
-fn a_lift_heavier_than_the_target_class_sets_the_object_down_and_lets_go() {
-    // 250 g (2.45 N) against a light target's 150 g + 0.5 N tolerance.
-    let light_bound_n = 0.150 * 9.81 + SkillsConfig::default().carried_load_tolerance_n;
-    let (grasp, robot) = squeeze_and_lift(0.25, light_bound_n);
-    let SkillStatus::Failed(why) = grasp.status() else {
-        panic!("weighed out: {:?}", grasp.status());
-    };
-    assert!(
-        why.contains("not the target") && why.contains("set down"),
-        "{why}"
-    );
-    let load = grasp.weighed_out_n().expect("weighed out");
-    assert!((load - 0.25 * 9.81).abs() < 0.5, "carried {load} N");
-    // Back on the table where it stood, and no hand touches it any more.
+/// The window of a target of `weight` class and catalogue `mass_kg`.
+fn window(weight: Class, mass_kg: Option<f64>) -> LoadWindow {
+    LoadWindow::for_target(weight, mass_kg, 9.81, &SkillsConfig::default()).expect("bounded")
+}
+
+/// The box is back on the table where it stood and no hand touches it.
+fn assert_set_down(robot: &SimRobot) {
     let truth = robot.ground_truth();
     let z = truth.objects[0].pose.translation.z;
     assert!((z - 0.05).abs() < 0.01, "box at z {z}");
@@ -422,10 +414,50 @@ fn a_lift_heavier_than_the_target_class_sets_the_object_down_and_lets_go() {
         let pressed: f64 = truth.hand_contacts_n[hand].iter().map(|(_, f)| f).sum();
         assert!(pressed < 0.05, "{hand:?} still presses {pressed} N");
     }
+}
+
+#[test]
+fn a_lift_heavier_than_the_target_class_sets_the_object_down_and_lets_go() {
+    // 250 g (2.45 N) against a light target's 150 g + 0.5 N tolerance.
+    let (grasp, robot) = squeeze_and_lift(0.25, window(Class::Light, None));
+    let SkillStatus::Failed(why) = grasp.status() else {
+        panic!("weighed out: {:?}", grasp.status());
+    };
+    assert!(
+        why.contains("not the target") && why.contains("set down") && why.contains("over"),
+        "{why}"
+    );
+    let load = grasp.weighed_out_n().expect("weighed out");
+    assert!((load - 0.25 * 9.81).abs() < 0.5, "carried {load} N");
+    assert_set_down(&robot);
     // Within its class's bound the same box is held.
-    let (grasp, robot) = squeeze_and_lift(0.25, 0.300 * 9.81 + 0.5);
+    let (grasp, robot) = squeeze_and_lift(0.25, window(Class::Medium, None));
     assert_eq!(grasp.status(), &SkillStatus::Succeeded);
     assert_eq!(grasp.weighed_out_n(), None);
     let z = robot.ground_truth().objects[0].pose.translation.z;
     assert!(z > 0.05 + 0.08, "held at z {z}");
+}
+
+#[test]
+fn a_lift_weighed_against_the_target_s_catalogue_mass_refuses_either_side() {
+    // A 100 g box where the target is a 70 g can (0.687 N, window
+    // 0.687 +- 0.203 N): a cube the classifier took for the can.
+    let (grasp, robot) = squeeze_and_lift(0.10, window(Class::Light, Some(0.07)));
+    let SkillStatus::Failed(why) = grasp.status() else {
+        panic!("weighed out: {:?}", grasp.status());
+    };
+    assert!(why.contains("over the target's catalogue weight"), "{why}");
+    assert_set_down(&robot);
+    // A 40 g box: lighter than the can by more than the window.
+    let (grasp, robot) = squeeze_and_lift(0.04, window(Class::Light, Some(0.07)));
+    let SkillStatus::Failed(why) = grasp.status() else {
+        panic!("weighed out: {:?}", grasp.status());
+    };
+    assert!(why.contains("under the target's catalogue weight"), "{why}");
+    let load = grasp.weighed_out_n().expect("weighed out");
+    assert!((load - 0.04 * 9.81).abs() < 0.15, "carried {load} N");
+    assert_set_down(&robot);
+    // The can's own mass is held.
+    let (grasp, _) = squeeze_and_lift(0.07, window(Class::Light, Some(0.07)));
+    assert_eq!(grasp.status(), &SkillStatus::Succeeded);
 }

@@ -39,6 +39,7 @@ fn spec() -> MissionSpec {
         tree_path: "configs/trees/retrieval.xml".into(),
         tree_id: Some("Retrieve".into()),
         target: Label::new(3, WeightClass::Light).unwrap(),
+        target_mass_kg: None,
         class_names: (0..OBJECT_CLASSES).map(|i| format!("class_{i}")).collect(),
         evidence_policy: FusionRule::MaxConfidence,
         limits: SafetyLimits::default(),

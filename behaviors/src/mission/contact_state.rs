@@ -160,9 +160,9 @@ pub struct ContactState {
     /// the table up): obstacles to its grasps from then on, which the map
     /// did not hold (nothing marked them).
     pub approach_obstacles: Vec<CollisionRegion>,
-    /// The load the wrists carried when it was lifted and weighed out of
-    /// the target's weight class, N (`skills.carried_load_tolerance_n`): it
-    /// is not the target, whatever the classifier said.
+    /// The load the wrists carried when it was lifted and weighed outside
+    /// what the target weighs, N ([`crate::skills::LoadWindow`]): it is not
+    /// the target, whatever the classifier said.
     pub weighed_out_n: Option<f64>,
 }
 

@@ -104,8 +104,8 @@ pub struct ContactReport {
     /// (world, m).
     #[serde(default)]
     pub grasp_centres_m: Vec<[f64; 3]>,
-    /// The load the wrists carried when a lift weighed it out of the
-    /// target's weight class (it was set down again), N.
+    /// The load the wrists carried when a lift weighed it outside what the
+    /// target weighs (it was set down again), N.
     #[serde(default)]
     pub weighed_out_n: Option<f64>,
 }

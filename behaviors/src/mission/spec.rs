@@ -21,6 +21,11 @@ pub struct MissionSpec {
     pub tree_id: Option<String>,
     /// What to retrieve: object class index and weight class.
     pub target: Label,
+    /// The target's mass, kg, as the object catalogue gives it for that
+    /// weight variant: a lifted object is weighed against it
+    /// ([`crate::skills::LoadWindow::for_target`]). `None`: unknown, and
+    /// a lift is weighed against the weight class's bound alone.
+    pub target_mass_kg: Option<f64>,
     /// The 34 object class names in classifier order (the catalogue order).
     pub class_names: Vec<String>,
     /// How pushes' evidence about one contact combines.

@@ -3,7 +3,7 @@
 //! the lift height and hold there.
 
 use handsight_control::{GraspClosing, GraspClosingConfig};
-use handsight_perception::RepresentationConfig;
+use handsight_perception::{RepresentationConfig, WeightClass};
 use handsight_robot::{Hand, HandCommand, Observation, PerHand, Twist, Wrench};
 use nalgebra::Vector3;
 
@@ -32,6 +32,62 @@ pub const SET_DOWN_HEIGHT_M: f64 = 0.005;
 /// it stands.
 pub const RELEASE_DISTANCE_M: f64 = 0.03;
 
+/// What a lifted target may weigh on the wrists, N: a load outside it is
+/// not the target, or not it alone.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LoadWindow {
+    /// The lightest, N (`f64::NEG_INFINITY`: no lower bound).
+    pub min_n: f64,
+    /// The heaviest, N (`f64::INFINITY`: no upper bound).
+    pub max_n: f64,
+    /// Where the bounds come from, for the reason a load is refused.
+    pub basis: &'static str,
+}
+
+impl LoadWindow {
+    /// The window for a target of `weight` class whose catalogue mass is
+    /// `mass_kg` (`None`: unknown), or `None` when nothing bounds it.
+    ///
+    /// - Mass known: its weight `m g`, give or take
+    ///   `skills.target_load_tolerance_n + skills.target_load_tolerance_share * m g`
+    ///   (the weighing's error grows with the load: a 70 g can reads
+    ///   about 7 % light, a 349 g one about 5 % heavy).
+    /// - Mass unknown: up to the class's heaviest mass plus
+    ///   `skills.carried_load_tolerance_n`, no lower bound (heavy: none).
+    pub fn for_target(
+        weight: WeightClass,
+        mass_kg: Option<f64>,
+        gravity_m_per_s2: f64,
+        skills: &SkillsConfig,
+    ) -> Option<Self> {
+        if let Some(kg) = mass_kg {
+            let n = kg * gravity_m_per_s2;
+            let tol = skills.target_load_tolerance_n + skills.target_load_tolerance_share * n;
+            return Some(Self {
+                min_n: n - tol,
+                max_n: n + tol,
+                basis: "the target's catalogue weight",
+            });
+        }
+        weight.max_mass_kg().map(|kg| Self {
+            min_n: f64::NEG_INFINITY,
+            max_n: kg * gravity_m_per_s2 + skills.carried_load_tolerance_n,
+            basis: "the target's weight class",
+        })
+    }
+
+    /// Why `load_n` is refused, or `None` when it is inside the window.
+    pub fn refusal(&self, load_n: f64) -> Option<String> {
+        if load_n > self.max_n {
+            Some(format!("over {}'s {:.3} N", self.basis, self.max_n))
+        } else if load_n < self.min_n {
+            Some(format!("under {}'s {:.3} N", self.basis, self.min_n))
+        } else {
+            None
+        }
+    }
+}
+
 /// Grasp with the allocated force, lift, hold.
 ///
 /// Ends [`SkillStatus::Succeeded`] after `hold_s` at the lift height with
@@ -43,12 +99,12 @@ pub const RELEASE_DISTANCE_M: f64 = 0.03;
 /// (the hands press something, each other or the object's rim, that did
 /// not come up with them: skin contact alone cannot tell).
 ///
-/// With [`GraspLiftHold::with_max_load`], a load over that bound after the
-/// hold (not the target's weight class) sets the object down again, grip
-/// held, to `SET_DOWN_HEIGHT_M` (5 mm) over where it was gripped; both
-/// hands then back off `RELEASE_DISTANCE_M` (3 cm) along their closing
-/// directions, and the grasp fails ([`GraspLiftHold::weighed_out_n`] says
-/// by how much).
+/// With [`GraspLiftHold::with_expected_load`], a load outside its window
+/// after the hold (not what the target weighs) sets the object down again,
+/// grip held, to `SET_DOWN_HEIGHT_M` (5 mm) over where it was gripped;
+/// both hands then back off `RELEASE_DISTANCE_M` (3 cm) along their
+/// closing directions, and the grasp fails
+/// ([`GraspLiftHold::weighed_out_n`] says what it weighed).
 ///
 /// The load is the change of the two wrists' summed vertical force (world
 /// frame), the mean over the hold against the mean over the second half of
@@ -75,9 +131,9 @@ pub struct GraspLiftHold {
     gripping_z: (f64, usize),
     holding_z: (f64, usize),
     carried_load_n: Option<f64>,
-    max_load_n: Option<f64>,
+    expected_load: Option<LoadWindow>,
     free_wrists_z_n: Option<f64>,
-    /// The load weighed against `max_load_n`, N (after the hold).
+    /// The load weighed against `expected_load`, N (after the hold).
     weighed_n: Option<f64>,
     /// Why the object is being set down (weighed out), until it is down.
     setting_down: Option<String>,
@@ -120,15 +176,15 @@ impl GraspLiftHold {
             gripping_z: (0.0, 0),
             holding_z: (0.0, 0),
             carried_load_n: None,
-            max_load_n: None,
+            expected_load: None,
             free_wrists_z_n: None,
             weighed_n: None,
             setting_down: None,
         })
     }
 
-    /// This grasp, weighing what it lifted: a load over `max_load_n` (N)
-    /// after the hold is not the target. The load weighed is the wrists'
+    /// This grasp, weighing what it lifted: a load outside `window` after
+    /// the hold is not the target. The load weighed is the wrists'
     /// summed vertical force holding against `free_wrists_z_n` (N, the
     /// same with the hands free on their way in,
     /// [`crate::skills::VerificationSqueeze::free_wrists_z_n`]), not
@@ -136,8 +192,8 @@ impl GraspLiftHold {
     /// the table or a neighbour while gripping lightens that reading (a
     /// light can alone read 2.67 N against it, 0.72 N against the free
     /// hands); else [`GraspLiftHold::carried_load_n`].
-    pub fn with_max_load(mut self, max_load_n: f64, free_wrists_z_n: Option<f64>) -> Self {
-        self.max_load_n = Some(max_load_n);
+    pub fn with_expected_load(mut self, window: LoadWindow, free_wrists_z_n: Option<f64>) -> Self {
+        self.expected_load = Some(window);
         self.free_wrists_z_n = free_wrists_z_n;
         self
     }
@@ -265,18 +321,18 @@ impl GraspLiftHold {
                         .free_wrists_z_n
                         .map_or(carried, |free| free - mean(self.holding_z));
                     self.weighed_n = Some(weighed);
-                    self.status = match self.max_load_n {
+                    let outside = self.expected_load.and_then(|w| w.refusal(weighed));
+                    self.status = match outside {
                         _ if carried < min => SkillStatus::Failed(format!(
                             "the wrists carry {carried:.3} N more holding than gripping, below \
                              skills.min_carried_load_n = {min} N: the object did not come up"
                         )),
-                        Some(max) if weighed > max => {
+                        Some(why) => {
                             self.phase = Phase::SettingDown;
                             self.phase_s = 0.0;
                             self.setting_down = Some(format!(
-                                "the wrists carry {weighed:.3} N more holding than free, over the \
-                                 target's weight class's {max:.3} N: not the target (or not it \
-                                 alone); set down again"
+                                "the wrists carry {weighed:.3} N more holding than free, {why}: \
+                                 not the target (or not it alone); set down again"
                             ));
                             SkillStatus::Running
                         }
@@ -320,17 +376,18 @@ impl GraspLiftHold {
     }
 
     /// The load weighed after the hold, N: against the free hands when
-    /// [`GraspLiftHold::with_max_load`] gave their reading, else against
+    /// [`GraspLiftHold::with_expected_load`] gave their reading, else against
     /// the grip on the table ([`GraspLiftHold::carried_load_n`]).
     pub fn weighed_n(&self) -> Option<f64> {
         self.weighed_n
     }
 
-    /// The load carried, N, when it was over [`GraspLiftHold::with_max_load`]'s
-    /// bound (the object was set down again).
+    /// The load carried, N, when it was outside
+    /// [`GraspLiftHold::with_expected_load`]'s window (the object was set
+    /// down again).
     pub fn weighed_out_n(&self) -> Option<f64> {
-        match (self.weighed_n, self.max_load_n) {
-            (Some(load), Some(max)) if load > max => Some(load),
+        match (self.weighed_n, self.expected_load) {
+            (Some(load), Some(w)) if w.refusal(load).is_some() => Some(load),
             _ => None,
         }
     }
@@ -352,4 +409,28 @@ fn both_still() -> PerHand<HandCommand> {
         HandCommand::Twist(Twist::zero()),
         HandCommand::Twist(Twist::zero()),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_target_s_window_comes_from_its_mass_else_its_class() {
+        let skills = SkillsConfig::default();
+        // 70 g: 0.687 N +- (0.1 + 0.15 * 0.687) N.
+        let can = LoadWindow::for_target(WeightClass::Light, Some(0.07), 9.81, &skills).unwrap();
+        assert!((can.min_n - 0.4838).abs() < 1e-3 && (can.max_n - 0.8897).abs() < 1e-3);
+        assert!(can.refusal(0.922).unwrap().starts_with("over"));
+        assert!(can.refusal(0.40).unwrap().starts_with("under"));
+        assert_eq!(can.refusal(0.634), None);
+        // No mass: the class's heaviest plus the tolerance, no lower bound.
+        let medium = LoadWindow::for_target(WeightClass::Medium, None, 9.81, &skills).unwrap();
+        assert!((medium.max_n - (0.3 * 9.81 + 0.5)).abs() < 1e-9);
+        assert_eq!(medium.refusal(0.0), None);
+        assert_eq!(
+            LoadWindow::for_target(WeightClass::Heavy, None, 9.81, &skills),
+            None
+        );
+    }
 }

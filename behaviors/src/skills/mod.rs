@@ -16,7 +16,7 @@ mod squeeze;
 mod trajectory;
 
 pub use force_guard::{guard_crossed, max_cell_force_n, skin_guard_away, touched, wrist_force_n};
-pub use grasp_lift::GraspLiftHold;
+pub use grasp_lift::{GraspLiftHold, LoadWindow};
 pub use hand_frames::{
     hand_measurement, palm_normal, planner_pose, robot_orientation, robot_pose, skin_tare,
 };

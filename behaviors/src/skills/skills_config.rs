@@ -81,13 +81,25 @@ pub struct SkillsConfig {
     /// wrists' noise, 0.05 N a frame, averages to under 0.005 N over the
     /// hold).
     pub min_carried_load_n: f64,
-    /// A lifted object is weighed against the target's weight class: a load
-    /// more than this above the class's heaviest (light 150 g, 1.47 N;
-    /// medium 300 g, 2.94 N; heavy has no bound) is not the target, or
-    /// not it alone (a neighbour came up with it). It is set down again,
-    /// N. The check is one-sided: a grip that lets the object rest on the
-    /// table reads less than it weighs.
+    /// When the target's catalogue mass is unknown, a lifted object is
+    /// weighed against the target's weight class: a load more than this
+    /// above the class's heaviest (light 150 g, 1.47 N; medium 300 g,
+    /// 2.94 N; heavy has no bound) is not the target, or not it alone (a
+    /// neighbour came up with it). It is set down again, N. That check is
+    /// one-sided.
     pub carried_load_tolerance_n: f64,
+    /// When the target's catalogue mass `m` is known, a lifted object
+    /// weighing more than this plus `target_load_tolerance_share * m g`
+    /// away from `m g`, either way, is not the target: set down again, N.
+    /// Measured against the free hands over 215 retrieved 70 g cans
+    /// (0.687 N): 0.615 to 0.664 N, 5th to 95th percentile; the light
+    /// non-targets lifted in their place read 0.922 N (a 100 g cube) and
+    /// 1.735 N (a 180 g cup).
+    pub target_load_tolerance_n: f64,
+    /// The share of the target's weight its window grows by, beside
+    /// `target_load_tolerance_n`, [0, 1]: the weighing's error grows with
+    /// the load (a 349 g can reads 5 % heavy against the grip).
+    pub target_load_tolerance_share: f64,
     /// A sweeping hand whose wrist force (world frame) is this far from
     /// its free-sweep baseline is blocked by something its skin does not
     /// feel (the wrist end and the box's edges carry no cells): it holds
@@ -126,6 +138,8 @@ impl Default for SkillsConfig {
             approach_touch_force_n: 1.0,
             min_carried_load_n: 0.05,
             carried_load_tolerance_n: 0.5,
+            target_load_tolerance_n: 0.1,
+            target_load_tolerance_share: 0.15,
             sweep_block_force_n: 8.0,
         }
     }
@@ -167,6 +181,11 @@ impl SkillsConfig {
                 self.carried_load_tolerance_n,
                 100.0,
             ),
+            (
+                "target_load_tolerance_n",
+                self.target_load_tolerance_n,
+                100.0,
+            ),
             ("sweep_block_force_n", self.sweep_block_force_n, 1000.0),
         ];
         for (name, v, max) in positive {
@@ -184,6 +203,11 @@ impl SkillsConfig {
             ("timeout_margin_s", self.timeout_margin_s, 60.0),
             ("grip_settle_s", self.grip_settle_s, 10.0),
             ("hold_s", self.hold_s, 60.0),
+            (
+                "target_load_tolerance_share",
+                self.target_load_tolerance_share,
+                1.0,
+            ),
         ];
         for (name, v, max) in non_negative {
             if !(v.is_finite() && (0.0..=max).contains(&v)) {

@@ -1,7 +1,7 @@
 //! `GraspLiftHold`: grip with the allocated force, lift 10 cm, hold 2 s.
 
 use crate::mission::{BimanualKind, BimanualTask, MissionHandle};
-use crate::skills::GraspLiftHold as GraspLiftHoldSkill;
+use crate::skills::{GraspLiftHold as GraspLiftHoldSkill, LoadWindow};
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
@@ -17,11 +17,14 @@ use super::task_context::{contact_port, need, read_contact};
 /// - FAILURE: no squeeze to take over, a hand lost contact (slip), the
 ///   lift timed out, or the wrists carry too little weight after the hold
 ///   (the hands came up without the object); both hands stop where they
-///   are. Or the wrists carry more than the target's weight class allows
-///   (its heaviest mass plus `skills.carried_load_tolerance_n`; heavy has
-///   no bound): the object is set down again, grip held to 5 mm over where
-///   it was gripped, then both hands back off 3 cm and stop. The contact is then decided, not
-///   the target (`ContactState::weighed_out_n`: marked, never revisited).
+///   are. Or the load is not what the target weighs: outside its catalogue
+///   weight give or take `skills.target_load_tolerance_n` and
+///   `skills.target_load_tolerance_share`, or, with no catalogue mass,
+///   over its weight class's heaviest plus `skills.carried_load_tolerance_n`
+///   ([`LoadWindow::for_target`]). The object is then set down again, grip
+///   held, to 5 mm over where it was gripped, and both hands back off 3 cm
+///   and stop. The contact is then decided, not the target
+///   (`ContactState::weighed_out_n`: marked, never revisited).
 ///   The tree's `retrieved` comes only after this check.
 /// - RUNNING: gripping, lifting or holding.
 /// - halted: both hands stop where they are; the grip is held (the hands
@@ -62,12 +65,14 @@ impl StatefulAction for GraspLiftHold {
         )
         .map_err(|e| NodeError::new(format!("GraspLiftHold: {e}")))?;
         let free_z = squeeze.free_wrists_z_n();
-        let skill = match w.spec.target.weight.max_mass_kg() {
-            Some(kg) => skill.with_max_load(
-                kg * w.spec.control.grasp_load.gravity_m_per_s2
-                    + w.spec.runtime.skills.carried_load_tolerance_n,
-                free_z,
-            ),
+        let window = LoadWindow::for_target(
+            w.spec.target.weight,
+            w.spec.target_mass_kg,
+            w.spec.control.grasp_load.gravity_m_per_s2,
+            &w.spec.runtime.skills,
+        );
+        let skill = match window {
+            Some(window) => skill.with_expected_load(window, free_z),
             None => skill,
         };
         w.bimanual = Some(BimanualTask {

@@ -121,6 +121,11 @@ pub fn spec(object: &str, weight: WeightClass, seed: u64) -> MissionSpec {
         tree_path: configs().join("trees/retrieve.xml"),
         tree_id: None,
         target: Label::new(class_of(object), weight).unwrap(),
+        target_mass_kg: catalogue().object[class_of(object)]
+            .weights
+            .iter()
+            .find(|v| weight_of(v.class) == weight)
+            .map(|v| v.mass_kg),
         class_names: catalogue().object.iter().map(|o| o.name.clone()).collect(),
         evidence_policy: FusionRule::MaxConfidence,
         limits: SafetyLimits {
