@@ -1,7 +1,13 @@
 //! A sweep that meets an object with the bare strip at the edge of the
 //! hand's back (no cell touches it, four see it 1 cm away) stops for it
 //! (`runtime.near_proximity_raw`) and the target is retrieved; with the
-//! rule off, the same sweep shoves it off the searched map unfelt.
+//! rule and the riding watch off, the same sweep shoves it off the searched
+//! map unfelt. A can met by the bare corner, which one column sees 13 mm
+//! away, is met by the riding watch (`runtime.riding_persist_s`: a surface
+//! ahead that keeps its distance while the hand advances); with the watch
+//! off it is shoved off the map too. A can 1.5 cm further out, which no
+//! cell sees, is met by the drag watch (`runtime.drag_force_n`: the wrist's
+//! mean force against a steady sweep), and shoved off the map without it.
 
 mod common;
 
@@ -34,6 +40,55 @@ fn an_object_the_hand_pushes_where_no_cell_is_is_met_not_shoved_off_the_map() {
     );
     assert!(
         !r.notes.iter().any(|n| n.contains("met as an object")),
+        "{:#?}",
+        r.notes
+    );
+}
+
+#[test]
+fn an_object_the_hand_s_bare_corner_pushes_is_met_by_the_riding_watch() {
+    let run = common::run_mission("corner_shoved", "task-corner-shoved");
+    let r = &run.report;
+    run.assert_outcome(MissionOutcome::Retrieved);
+    assert!(
+        r.notes.iter().any(|n| n.contains("keep its distance")),
+        "{:#?}",
+        r.notes
+    );
+
+    let off = common::run_mission("corner_shoved_unwatched", "task-corner-shoved-off");
+    let r = &off.report;
+    assert_eq!(r.outcome, MissionOutcome::NotFound, "{}", r.reason);
+    let gt = r.ground_truth.as_ref().expect("ground truth (simulator)");
+    assert!(
+        gt.contacts
+            .iter()
+            .all(|(_, l)| l.object != "tomato_soup_can"),
+        "the can was met: {:?}",
+        gt.contacts
+    );
+}
+
+#[test]
+fn an_object_the_hand_s_blind_corner_drags_is_met_by_the_drag_watch() {
+    let run = common::run_mission("corner_dragged", "task-corner-dragged");
+    let r = &run.report;
+    run.assert_outcome(MissionOutcome::Retrieved);
+    assert!(
+        r.notes
+            .iter()
+            .any(|n| n.contains("against its steady sweep")),
+        "{:#?}",
+        r.notes
+    );
+
+    let off = common::run_mission("corner_dragged_unwatched", "task-corner-dragged-off");
+    let r = &off.report;
+    assert_eq!(r.outcome, MissionOutcome::NotFound, "{}", r.reason);
+    assert!(
+        !r.notes
+            .iter()
+            .any(|n| n.contains("against its steady sweep")),
         "{:#?}",
         r.notes
     );

@@ -9,6 +9,7 @@
 mod classifier;
 mod contact_state;
 mod cycle;
+mod drag;
 mod error;
 mod known_contacts;
 mod perceive;
@@ -16,6 +17,7 @@ pub(crate) use perceive::on_hand;
 mod report;
 mod report_builder;
 mod resume_sweep;
+mod riding;
 mod runtime;
 mod runtime_config;
 mod safety;
@@ -31,6 +33,7 @@ pub use contact_state::{
     MAX_CONTACT_POINTS, PUSH_TOUCH_POINTS,
 };
 pub use cycle::{BeliefEvent, BeliefStage, CycleRecord, GraspStart, MissionPhase};
+pub use drag::{Drag, DragSettings, DragWatch};
 pub use error::MissionError;
 pub use known_contacts::Recognised;
 pub use report::{
@@ -38,6 +41,7 @@ pub use report::{
     MissionOutcome, MissionReport, PerArm, PushReport,
 };
 pub use report_builder::{class_name, policy_name};
+pub use riding::{RidingSettings, RidingWatch};
 pub use runtime::Mission;
 pub use runtime_config::RuntimeConfig;
 pub use safety::{check_limits, inside_workspace, Peaks};

@@ -118,6 +118,8 @@ impl<R: Robot> Mission<R> {
             encounters: PerHand::default(),
             fresh_contact_s: PerHand::default(),
             near_surface_s: PerHand::default(),
+            riding: PerHand::default(),
+            drag: PerHand::default(),
             wrist_free_n: PerHand::new(None, None),
             blocked: PerHand::new(false, false),
             backing_off: PerHand::new(None, None),

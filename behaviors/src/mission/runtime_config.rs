@@ -6,6 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use handsight_control::ToolGravity;
 
+use super::{DragSettings, RidingSettings};
 use crate::skills::SkillsConfig;
 
 /// Task-layer parameters, from paper 003 where it gives them.
@@ -50,6 +51,32 @@ pub struct RuntimeConfig {
     pub near_proximity_raw: f64,
     /// How long a near surface must persist to stop a sweep, s.
     pub near_persist_s: f64,
+    /// A sweeping hand also stops for an object when one cell that looks
+    /// ahead (normal within 45 degrees of the hand's motion) has seen an
+    /// unmarked surface at an unchanged distance (within
+    /// `riding_tolerance_m`) for this long while the hand advanced
+    /// `riding_min_travel_m`: a static surface ahead comes closer at the
+    /// hand's speed, one that keeps its distance is pushed along (a can met
+    /// by the back's bare corner, seen by one column at 13 mm; see
+    /// `mission::riding`), s. 0: off.
+    pub riding_persist_s: f64,
+    /// How far a riding surface's distance may wander, m (the simulated
+    /// skin's proximity noise is under 0.5 mm at 13 mm).
+    pub riding_tolerance_m: f64,
+    /// How far the hand must advance while a surface rides, m.
+    pub riding_min_travel_m: f64,
+    /// A sweeping hand that no cell tells of contact, moving level at a
+    /// steady speed for `drag_window_s`, whose wrist reads at least this
+    /// mean force against its motion pushes something with a bare corner
+    /// of its back (see `mission::drag`; a light can slides on 0.1 to
+    /// 0.25 N, a free sweep's mean stays within 0.01 N): the hand steps
+    /// `drag_step_m` across towards that side and 2 cm on, bringing the
+    /// object before its cells, N. 0: off.
+    pub drag_force_n: f64,
+    /// How long the drag's mean is taken over, s.
+    pub drag_window_s: f64,
+    /// How far across the hand steps towards a drag's side, m.
+    pub drag_step_m: f64,
     /// Time constant of the per-cell skin force baselines, s: while a cell
     /// sees no surface its reading is taken as its offset and followed
     /// with this time constant (see `SensorBaseline`); the wrist F/T bias
@@ -119,6 +146,12 @@ impl Default for RuntimeConfig {
             encounter_persist_s: 0.2,
             near_proximity_raw: 0.3,
             near_persist_s: 0.5,
+            riding_persist_s: 0.6,
+            riding_tolerance_m: 0.004,
+            riding_min_travel_m: 0.02,
+            drag_force_n: 0.06,
+            drag_window_s: 0.5,
+            drag_step_m: 0.025,
             skin_baseline_tau_s: 2.0,
             skin_free_distance_m: 0.015,
             wrist_tare: true,
@@ -140,6 +173,23 @@ impl Default for RuntimeConfig {
 }
 
 impl RuntimeConfig {
+    /// The drag watch's settings.
+    pub fn drag(&self) -> DragSettings {
+        DragSettings {
+            force_n: self.drag_force_n,
+            window_s: self.drag_window_s,
+        }
+    }
+
+    /// The riding-surface watch's settings.
+    pub fn riding(&self) -> RidingSettings {
+        RidingSettings {
+            persist_s: self.riding_persist_s,
+            tolerance_m: self.riding_tolerance_m,
+            min_travel_m: self.riding_min_travel_m,
+        }
+    }
+
     /// Checks every field against its allowed range; the error names it.
     pub fn validate(&self) -> Result<(), String> {
         // (field, value, low, low allowed, high): every real field's range.
@@ -188,6 +238,24 @@ impl RuntimeConfig {
                 1.0,
             ),
             ("near_persist_s", self.near_persist_s, 0.0, true, 10.0),
+            ("riding_persist_s", self.riding_persist_s, 0.0, true, 10.0),
+            (
+                "riding_tolerance_m",
+                self.riding_tolerance_m,
+                0.0,
+                false,
+                0.03,
+            ),
+            ("drag_force_n", self.drag_force_n, 0.0, true, 20.0),
+            ("drag_window_s", self.drag_window_s, 0.0, false, 10.0),
+            ("drag_step_m", self.drag_step_m, 0.0, true, 0.1),
+            (
+                "riding_min_travel_m",
+                self.riding_min_travel_m,
+                0.0,
+                true,
+                1.0,
+            ),
             (
                 "skin_baseline_tau_s",
                 self.skin_baseline_tau_s,

@@ -7,7 +7,7 @@ use handsight_planning::CollisionRegion;
 use handsight_robot::{Hand, HandCommand, Twist};
 use nalgebra::{Point3, Vector3};
 
-use super::perceive::{hand_near_surfaces, without_other_hand};
+use super::perceive::{hand_near_surfaces, on_hand, without_other_hand};
 use super::safety::inside_workspace;
 use super::stepping::STOP;
 use super::world::{arm_of, ArmSlot};
@@ -137,6 +137,68 @@ fn near_unmarked(
         .collect())
 }
 
+/// The points `hand`'s riding watch reports this frame (see
+/// `mission::riding`): seen ahead at an unchanged distance while the hand
+/// advanced, not the table, not marked (as `near_unmarked` judges), not
+/// the other hand.
+fn riding_unmarked(
+    w: &mut MissionWorld,
+    hand: Hand,
+    regions: &[CollisionRegion],
+) -> Vec<Point3<f64>> {
+    let rt = &w.spec.runtime;
+    let table_top = w.table_z_m() + rt.table_contact_band_m;
+    let bounds = w.map_bounds_xy_m();
+    let other = &w.observation.hands[hand.other()];
+    let (half, margin) = (w.spec.planning.hand.half_extents_m, rt.other_hand_margin_m);
+    let counts = |p: &Point3<f64>| {
+        p.z > table_top && !counts_as_marked(p, bounds, regions) && !on_hand(p, other, half, margin)
+    };
+    let now = w.observation.time_s;
+    w.riding[hand].update(&w.observation.hands[hand], now, &rt.riding(), counts)
+}
+
+/// Where `hand` steps when its drag watch (see `mission::drag`) finds it
+/// pushing something no cell sees (`watch`: no skin contact and not
+/// blocked): towards the drag's side by `runtime.drag_step_m` and 2 cm on,
+/// as a unit direction (world) and a distance, m. A drag within 2 cm of
+/// the hand's middle (the cells there would see it) is left alone.
+fn drag_step(w: &mut MissionWorld, hand: Hand, watch: bool) -> Option<(Vector3<f64>, f64)> {
+    if !watch {
+        w.drag[hand].reset();
+        return None;
+    }
+    let h = &w.observation.hands[hand];
+    let rotation = h.pose.to_isometry().rotation;
+    let (force, torque) = (
+        rotation * h.wrist_wrench.force,
+        rotation * h.wrist_wrench.torque,
+    );
+    let now = w.observation.time_s;
+    let rt = &w.spec.runtime;
+    let drag = w.drag[hand].update(h, force, torque, now, &rt.drag())?;
+    if drag.offset_m.abs() < DRAG_CENTRE_M {
+        return None;
+    }
+    let step = drag.across * (rt.drag_step_m * drag.offset_m.signum()) + drag.ahead * DRAG_ON_M;
+    let p = h.pose.position_m;
+    w.note(format!(
+        "{} hand at {:?}: its wrist reads {:.3} N against its steady sweep, {:.3} m across \
+         from its middle, and no cell touches: stepping towards it",
+        hand.name(),
+        [p.x, p.y, p.z],
+        drag.force_n,
+        drag.offset_m
+    ));
+    Some((step.normalize(), step.norm()))
+}
+
+/// A drag this near the hand's middle is seen by its cells, m.
+const DRAG_CENTRE_M: f64 = 0.02;
+
+/// How far on a drag's step takes the hand, m.
+const DRAG_ON_M: f64 = 0.02;
+
 /// Whether the sweep treats point `p` as marked: beyond the map's
 /// table-plane `bounds` (`[min, max]`), or within 1 cm of a collision
 /// region.
@@ -265,8 +327,23 @@ pub(super) fn sweep(
         ));
         fresh = near;
     }
+    let riding = riding_unmarked(w, hand, &regions);
+    let rides = !riding.is_empty() && !near_persists && fresh.len() <= encounter_cells;
+    if rides {
+        let p = w.observation.hands[hand].pose.position_m;
+        w.note(format!(
+            "{} hand at {:?}: {} cells ahead have seen an unmarked surface keep its distance \
+             for {} s while the hand advanced: met as an object it pushes",
+            hand.name(),
+            [p.x, p.y, p.z],
+            riding.len(),
+            w.spec.runtime.riding_persist_s
+        ));
+        fresh = riding;
+    }
     let rt = &w.spec.runtime;
     if near_persists
+        || rides
         || fresh.len() > encounter_cells
         || (!fresh.is_empty()
             && (force_n >= rt.encounter_force_n
@@ -274,6 +351,7 @@ pub(super) fn sweep(
     {
         w.near_surface_s[hand] = 0.0;
         w.fresh_contact_s[hand] = 0.0;
+        w.riding[hand].reset();
         let v = w.observation.hands[hand].twist.linear;
         let approach = (v.norm() > 1e-4).then_some(v);
         // A pass over that does not take the hand off the object within
@@ -327,6 +405,9 @@ pub(super) fn sweep(
     // a cell went past the 15 N safety limit in 3 of 200 learned missions).
     let skin_pressed = skin_guard_away(&w.observation.hands[hand], &skills);
     let blocked = wrist_blocked(w, hand, set_is_empty, dt_s).or(skin_pressed);
+    if let Some(step) = drag_step(w, hand, set_is_empty && blocked.is_none()) {
+        w.backing_off[hand] = Some(step);
+    }
     let pose = w.observation.hands[hand].pose;
     let limits = &w.spec.limits;
     let mut backing = w.backing_off[hand];

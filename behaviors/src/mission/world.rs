@@ -11,7 +11,9 @@ use handsight_planning::{Arm, BimanualSearch, VoxelMap};
 use handsight_robot::{Hand, Observation, PerHand};
 use nalgebra::{Point3, Vector3};
 
-use super::{BeliefEvent, ContactState, GraspStart, MissionOutcome, MissionSpec};
+use super::{
+    BeliefEvent, ContactState, DragWatch, GraspStart, MissionOutcome, MissionSpec, RidingWatch,
+};
 use crate::skills::{GraspLiftHold, PathFollower, PushSkill, VerificationSqueeze};
 
 /// What one arm's task is.
@@ -113,6 +115,10 @@ pub struct MissionWorld {
     /// How long each sweeping hand has seen an unmarked surface near
     /// (`runtime.near_proximity_raw`) without a pause, s.
     pub near_surface_s: PerHand<f64>,
+    /// Each sweeping hand's watch for a surface riding ahead of it.
+    pub riding: PerHand<RidingWatch>,
+    /// Each sweeping hand's watch for drag no cell sees.
+    pub drag: PerHand<DragWatch>,
     /// Each hand's wrist force (world frame) while sweeping without skin
     /// contact, low-passed with `runtime.skin_baseline_tau_s`: its weight
     /// and the sensor's bias, against which a blocked hand shows.
