@@ -84,8 +84,26 @@ pub fn run_mission(mission: &str, test: &str) -> Run {
 /// Runs the mission file at `path` (from the project root) into a fresh
 /// directory named `<test>` and reads its report.
 pub fn run_mission_file(path: &str, test: &str) -> Run {
+    run_mission_args(path, test, &[])
+}
+
+/// Runs `tests/missions/<mission>.toml` with `--seed seed` (a campaign's
+/// mission seed can pass TOML's integer range) into `<test>`.
+pub fn run_mission_seeded(mission: &str, test: &str, seed: u64) -> Run {
+    let seed = seed.to_string();
+    run_mission_args(
+        &format!("tests/missions/{mission}.toml"),
+        test,
+        &["--seed", &seed],
+    )
+}
+
+/// Runs the mission file at `path` with the extra `args` into `<test>`.
+fn run_mission_args(path: &str, test: &str, args: &[&str]) -> Run {
     let dir = out_dir(test);
-    let out = handsight(&["run", path, "--out", dir.to_str().unwrap()]);
+    let mut all = vec!["run", path, "--out", dir.to_str().unwrap()];
+    all.extend_from_slice(args);
+    let out = handsight(&all);
     let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
     let text = std::fs::read_to_string(dir.join("report.json"))
         .unwrap_or_else(|e| panic!("{path}: no report.json ({e}); stderr:\n{stderr}"));

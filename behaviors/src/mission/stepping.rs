@@ -18,6 +18,10 @@ pub(super) const STOP: HandCommand = HandCommand::Twist(Twist {
     angular: nalgebra::Vector3::new(0.0, 0.0, 0.0),
 });
 
+/// How far a hand whose path up stalled backs away from the other hand,
+/// m (hands pressed edge to edge part with a couple of centimetres).
+const LIFT_STALL_BACK_OFF_M: f64 = 0.03;
+
 /// Steps every active skill; returns the command for both hands.
 pub fn step_skills<R>(
     w: &mut MissionWorld,
@@ -168,8 +172,37 @@ fn step_arm<R>(
             }
             if let Some(path) = lift_first {
                 if !path.is_done() {
-                    let twist = path.step(&w.observation.hands[hand].pose, &skills);
-                    return Ok(HandCommand::Twist(twist));
+                    let pose = w.observation.hands[hand].pose;
+                    // A path up that makes no progress for `sweep_stall_s`
+                    // is given up (seen: both hands rising side by side
+                    // pressed 3 N on each other's bare edges, neither
+                    // reaching its point, for 840 s until the time limit);
+                    // the hand backs away from the other one and the
+                    // sweep's rules take over.
+                    let (best_m, stalled_s) = &mut w.sweep_progress[hand];
+                    let left_m = path.remaining_length_m(&pose);
+                    if left_m < *best_m - 0.001 {
+                        (*best_m, *stalled_s) = (left_m, 0.0);
+                    } else {
+                        *stalled_s += dt_s;
+                    }
+                    if *stalled_s <= skills.sweep_stall_s {
+                        return Ok(HandCommand::Twist(path.step(&pose, &skills)));
+                    }
+                    *lift_first = None;
+                    w.sweep_progress[hand] = (f64::INFINITY, 0.0);
+                    let other = w.observation.hands[hand.other()].pose.position_m;
+                    let away = pose.position_m - other;
+                    let away = nalgebra::Vector3::new(away.x, away.y, 0.0);
+                    if away.norm() > 1e-6 {
+                        w.backing_off[hand] = Some((away.normalize(), LIFT_STALL_BACK_OFF_M));
+                    }
+                    w.note(format!(
+                        "{} hand's path up made no progress for {} s, {left_m:.3} m short: \
+                         given up, backing away from the other hand",
+                        hand.name(),
+                        skills.sweep_stall_s
+                    ));
                 }
             }
             sweep(w, hand, dt_s)

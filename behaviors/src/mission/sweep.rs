@@ -4,14 +4,14 @@
 //! something the skin does not feel, stops the hand too.
 
 use handsight_planning::CollisionRegion;
-use handsight_robot::{Hand, HandCommand, Twist};
+use handsight_robot::{EePose, Hand, HandCommand, Twist};
 use nalgebra::{Point3, Vector3};
 
 use super::perceive::{hand_near_surfaces, on_hand, without_other_hand};
 use super::safety::inside_workspace;
 use super::stepping::STOP;
 use super::world::{arm_of, ArmSlot};
-use super::{ContactState, MissionError, MissionWorld, Recognised};
+use super::{ContactState, MissionError, MissionWorld, Recognised, SafetyLimits};
 use crate::skills::{max_cell_force_n, move_through, robot_pose, skin_guard_away, SkillsConfig};
 
 /// `hand`'s wrist force in the world frame, N (the hand's weight included).
@@ -62,7 +62,8 @@ pub(super) fn pressed_hard(w: &MissionWorld, hand: Hand) -> Option<(Vector3<f64>
 /// Whether the sweeping `hand` is blocked by something its skin does not
 /// feel: its wrist force (world frame) is more than
 /// `skills.sweep_block_force_n` off the baseline it has while sweeping
-/// without skin contact (updated here on such cycles). If so, the unit
+/// without skin contact (updated here on such cycles, from readings within
+/// `runtime.wrist_tare_outlier_n` of it). If so, the unit
 /// direction of that difference: the way the obstacle pushes the hand.
 /// Notes the start of each block.
 fn wrist_blocked(
@@ -77,7 +78,15 @@ fn wrist_blocked(
     let off = wrist_off_baseline(w, hand).unwrap_or_else(Vector3::zeros);
     let off_n = off.norm();
     let blocked = off_n > limit;
-    if no_contact && !blocked {
+    // A reading off the baseline by more than the tare's outlier bound is
+    // something pushing, not the free hand: a slow push the baseline
+    // followed would hide the block, and when it let go the hand read
+    // blocked by nothing and backed off to the workspace's edge (seen:
+    // the two hands pressing 12 to 16 N on each other's bare edges, the
+    // right one then pinned at the edge for 500 s, skipping a waypoint
+    // every 3 s until the time limit).
+    let free = off_n <= w.spec.runtime.wrist_tare_outlier_n;
+    if no_contact && free {
         let b = w.wrist_free_n[hand].get_or_insert(force);
         *b += (force - *b) * (dt_s / tau_s).min(1.0);
     }
@@ -433,6 +442,10 @@ pub(super) fn sweep(
         }
         if let Some(away) = skin_pressed {
             command = back_off(away, &skills);
+        } else if let Some(b) = backing {
+            // A back-off under way goes on (one away from the other
+            // hand, after a path up stalled against it, most of all).
+            (command, backing) = back_off_step(b, &pose, limits, &skills, dt_s);
         }
     }
     while let Some(next) = search.next_pose().filter(|_| !other_near) {
@@ -471,16 +484,8 @@ pub(super) fn sweep(
                 backing = Some((away, BACK_OFF_M));
             }
         }
-        if let Some((away, left_m)) = backing {
-            let step_m = 0.5 * skills.sweep_speed_m_per_s * dt_s;
-            let ahead = Point3::from(pose.position_m + away * (step_m + BACK_OFF_MARGIN_M));
-            if inside_workspace(&ahead, limits, 0.0) {
-                command = back_off(away, &skills);
-                backing = (left_m > step_m).then_some((away, left_m - step_m));
-            } else {
-                command = STOP;
-                backing = None;
-            }
+        if let Some(b) = backing {
+            (command, backing) = back_off_step(b, &pose, limits, &skills, dt_s);
             break;
         }
         // Lane waypoints are 1 cm apart: sweep through them at full speed.
@@ -501,6 +506,26 @@ pub(super) fn sweep(
         ));
     }
     Ok(command)
+}
+
+/// One cycle of a back-off `(away, left_m)` (unit direction, world; the
+/// distance still to go, m) from `pose`: the command and what is left of
+/// it. It stops `BACK_OFF_MARGIN_M` inside the workspace box.
+fn back_off_step(
+    (away, left_m): (Vector3<f64>, f64),
+    pose: &EePose,
+    limits: &SafetyLimits,
+    skills: &SkillsConfig,
+    dt_s: f64,
+) -> (HandCommand, Option<(Vector3<f64>, f64)>) {
+    let step_m = 0.5 * skills.sweep_speed_m_per_s * dt_s;
+    let ahead = Point3::from(pose.position_m + away * (step_m + BACK_OFF_MARGIN_M));
+    if inside_workspace(&ahead, limits, 0.0) {
+        let rest = (left_m > step_m).then_some((away, left_m - step_m));
+        (back_off(away, skills), rest)
+    } else {
+        (STOP, None)
+    }
 }
 
 /// Backing off along `away` (unit, world) at half the sweep speed.
