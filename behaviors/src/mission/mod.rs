@@ -25,6 +25,7 @@ mod sensor_baseline;
 mod spec;
 mod stepping;
 mod sweep;
+mod unfelt;
 mod world;
 
 pub use classifier::{MissionClassifier, TruthSource, TRUTH_RADIUS_M};

@@ -1,15 +1,15 @@
 //! The sweep: an arm following its search lanes, and what stops it. A
 //! fresh contact opens push-and-classify; a known object is marked and
-//! flown over; a surface seen near but not touched, or a wrist blocked by
-//! something the skin does not feel, stops the hand too.
+//! flown over; a surface seen near but not touched, one riding ahead of
+//! the hand, drag on its wrist (`mission::unfelt`), or a wrist blocked by
+//! something the skin does not feel, stops or steps the hand too.
 
-use handsight_planning::CollisionRegion;
 use handsight_robot::{EePose, Hand, HandCommand, Twist};
 use nalgebra::{Point3, Vector3};
 
-use super::perceive::{hand_near_surfaces, on_hand, without_other_hand};
 use super::safety::inside_workspace;
 use super::stepping::STOP;
+use super::unfelt::{counts_as_marked, drag_step, near_unmarked, riding_unmarked};
 use super::world::{arm_of, ArmSlot};
 use super::{ContactState, MissionError, MissionWorld, Recognised, SafetyLimits};
 use crate::skills::{max_cell_force_n, move_through, robot_pose, skin_guard_away, SkillsConfig};
@@ -108,115 +108,6 @@ fn wrist_blocked(
     }
     w.blocked[hand] = blocked;
     blocked.then(|| off / off_n)
-}
-
-/// The points `hand`'s cells see at raw proximity above
-/// `runtime.near_proximity_raw` that lie within the map's bounds, outside
-/// every collision region (grown by 1 cm, as the sweep's contacts are
-/// judged) and off the other hand.
-fn near_unmarked(
-    w: &MissionWorld,
-    hand: Hand,
-    regions: &[CollisionRegion],
-) -> Result<Vec<Point3<f64>>, MissionError> {
-    let rt = &w.spec.runtime;
-    if rt.near_proximity_raw >= 1.0 {
-        return Ok(Vec::new());
-    }
-    let obs = &w.observation.hands[hand];
-    let seen = hand_near_surfaces(
-        obs,
-        &w.spec.perception,
-        rt.near_proximity_raw,
-        w.table_z_m(),
-        rt.table_contact_band_m,
-    )?;
-    let seen = without_other_hand(
-        seen,
-        &w.observation.hands[hand.other()],
-        w.spec.planning.hand.half_extents_m,
-        rt.other_hand_margin_m,
-    );
-    let bounds = w.map_bounds_xy_m();
-    Ok(seen
-        .points_m
-        .iter()
-        .map(|p| Point3::from(*p))
-        .filter(|p| !counts_as_marked(p, bounds, regions))
-        .collect())
-}
-
-/// The points `hand`'s riding watch reports this frame (see
-/// `mission::riding`): seen ahead at an unchanged distance while the hand
-/// advanced, not the table, not marked (as `near_unmarked` judges), not
-/// the other hand.
-fn riding_unmarked(
-    w: &mut MissionWorld,
-    hand: Hand,
-    regions: &[CollisionRegion],
-) -> Vec<Point3<f64>> {
-    let rt = &w.spec.runtime;
-    let table_top = w.table_z_m() + rt.table_contact_band_m;
-    let bounds = w.map_bounds_xy_m();
-    let other = &w.observation.hands[hand.other()];
-    let (half, margin) = (w.spec.planning.hand.half_extents_m, rt.other_hand_margin_m);
-    let counts = |p: &Point3<f64>| {
-        p.z > table_top && !counts_as_marked(p, bounds, regions) && !on_hand(p, other, half, margin)
-    };
-    let now = w.observation.time_s;
-    w.riding[hand].update(&w.observation.hands[hand], now, &rt.riding(), counts)
-}
-
-/// Where `hand` steps when its drag watch (see `mission::drag`) finds it
-/// pushing something no cell sees (`watch`: no skin contact and not
-/// blocked): towards the drag's side by `runtime.drag_step_m` and 2 cm on,
-/// as a unit direction (world) and a distance, m. A drag within 2 cm of
-/// the hand's middle (the cells there would see it) is left alone.
-fn drag_step(w: &mut MissionWorld, hand: Hand, watch: bool) -> Option<(Vector3<f64>, f64)> {
-    if !watch {
-        w.drag[hand].reset();
-        return None;
-    }
-    let h = &w.observation.hands[hand];
-    let rotation = h.pose.to_isometry().rotation;
-    let (force, torque) = (
-        rotation * h.wrist_wrench.force,
-        rotation * h.wrist_wrench.torque,
-    );
-    let now = w.observation.time_s;
-    let rt = &w.spec.runtime;
-    let drag = w.drag[hand].update(h, force, torque, now, &rt.drag())?;
-    if drag.offset_m.abs() < DRAG_CENTRE_M {
-        return None;
-    }
-    let step = drag.across * (rt.drag_step_m * drag.offset_m.signum()) + drag.ahead * DRAG_ON_M;
-    let p = h.pose.position_m;
-    w.note(format!(
-        "{} hand at {:?}: its wrist reads {:.3} N against its steady sweep, {:.3} m across \
-         from its middle, and no cell touches: stepping towards it",
-        hand.name(),
-        [p.x, p.y, p.z],
-        drag.force_n,
-        drag.offset_m
-    ));
-    Some((step.normalize(), step.norm()))
-}
-
-/// A drag this near the hand's middle is seen by its cells, m.
-const DRAG_CENTRE_M: f64 = 0.02;
-
-/// How far on a drag's step takes the hand, m.
-const DRAG_ON_M: f64 = 0.02;
-
-/// Whether the sweep treats point `p` as marked: beyond the map's
-/// table-plane `bounds` (`[min, max]`), or within 1 cm of a collision
-/// region.
-fn counts_as_marked(p: &Point3<f64>, [lo, hi]: [[f64; 2]; 2], regions: &[CollisionRegion]) -> bool {
-    let outside = p.x < lo[0] || p.y < lo[1] || p.x > hi[0] || p.y > hi[1];
-    outside
-        || regions
-            .iter()
-            .any(|r| (0..3).all(|a| p[a] >= r.min_m[a] - 0.01 && p[a] <= r.max_m[a] + 0.01))
 }
 
 /// How far a blocked sweeping hand backs off, m.
