@@ -18,6 +18,7 @@ mod tree_command;
 mod campaign;
 mod interrupt;
 mod mission_file;
+mod mission_target;
 mod random_scene;
 mod run_command;
 mod status_line;

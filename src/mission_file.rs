@@ -40,14 +40,13 @@ use handsight_behaviors::mission::{MissionSpec, RuntimeConfig, SafetyLimits};
 use handsight_bridge::ros2::Ros2Config;
 use handsight_control::ControlConfig;
 use handsight_perception::{
-    CalibratedConfig, ClassifierKind, FusionRule, Label, PerceptionConfig, WeightClass,
-    NEGATIVE_OBJECT, OBJECT_CLASSES,
+    CalibratedConfig, ClassifierKind, FusionRule, PerceptionConfig, NEGATIVE_OBJECT, OBJECT_CLASSES,
 };
 use handsight_planning::PlanningConfig;
 use handsight_sim::{Catalogue, Scene, SimConfig};
 use serde::Deserialize;
-use toml::Spanned;
 
+use crate::mission_target::{resolve_target, TargetEntry};
 use crate::random_scene::random_scene;
 
 /// Objects a random scene may hold (issue 8: 2 to 6).
@@ -80,13 +79,6 @@ struct MissionFile {
 
 fn max_confidence() -> FusionRule {
     FusionRule::MaxConfidence
-}
-
-#[derive(Debug, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct TargetEntry {
-    object: Spanned<String>,
-    weight: Spanned<String>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -218,7 +210,7 @@ pub struct LoadedMission {
 }
 
 /// 1-based line of byte `offset` in `text`.
-fn line_of(text: &str, offset: usize) -> usize {
+pub(crate) fn line_of(text: &str, offset: usize) -> usize {
     text[..offset.min(text.len())].matches('\n').count() + 1
 }
 
@@ -246,20 +238,6 @@ pub fn lexically_normal(path: &Path) -> PathBuf {
         out.push(".");
     }
     out
-}
-
-/// Parses a weight class name.
-pub fn weight_from_name(name: &str) -> Option<WeightClass> {
-    WeightClass::ALL.into_iter().find(|w| w.name() == name)
-}
-
-/// The perception weight class of a simulator weight class.
-pub fn weight_of_sim(w: handsight_sim::WeightClass) -> WeightClass {
-    match w {
-        handsight_sim::WeightClass::Light => WeightClass::Light,
-        handsight_sim::WeightClass::Medium => WeightClass::Medium,
-        handsight_sim::WeightClass::Heavy => WeightClass::Heavy,
-    }
 }
 
 impl LoadedMission {
@@ -310,7 +288,7 @@ impl LoadedMission {
                 catalogue.object.len()
             );
         }
-        let target = target_label(text, &p.to_string(), &file.target, &catalogue)?;
+        let target = resolve_target(text, &p.to_string(), &file.target, &catalogue)?;
 
         let tree_path = given(&file.tree);
         if !tree_path.is_file() {
@@ -426,12 +404,8 @@ impl LoadedMission {
             name,
             tree_path,
             tree_id: file.tree_id.clone(),
-            target,
-            target_mass_kg: catalogue.object[target.object]
-                .weights
-                .iter()
-                .find(|v| weight_of_sim(v.class) == target.weight)
-                .map(|v| v.mass_kg),
+            target: target.label,
+            target_mass_kg: Some(target.mass_kg),
             class_names: catalogue.object.iter().map(|o| o.name.clone()).collect(),
             evidence_policy: file.evidence_policy,
             limits: file.limits.clone(),
@@ -498,52 +472,6 @@ impl LoadedMission {
     }
 }
 
-fn target_label(
-    text: &str,
-    path: &str,
-    target: &TargetEntry,
-    catalogue: &Catalogue,
-) -> anyhow::Result<Label> {
-    let object_name = target.object.get_ref();
-    let spawnable = || {
-        catalogue
-            .object
-            .iter()
-            .filter(|o| o.shape.is_some())
-            .map(|o| o.name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let index = catalogue
-        .object
-        .iter()
-        .position(|o| &o.name == object_name && o.shape.is_some())
-        .ok_or_else(|| {
-            anyhow!(
-                "{path}:{}: target.object = \"{object_name}\": unknown object class; valid: {}",
-                line_of(text, target.object.span().start),
-                spawnable()
-            )
-        })?;
-    let spec = &catalogue.object[index];
-    let weight_name = target.weight.get_ref();
-    let known = spec
-        .weights
-        .iter()
-        .map(|w| w.class.name())
-        .collect::<Vec<_>>();
-    let weight = weight_from_name(weight_name)
-        .filter(|w| known.contains(&w.name()))
-        .ok_or_else(|| {
-            anyhow!(
-                "{path}:{}: target.weight = \"{weight_name}\": {object_name} comes in {}",
-                line_of(text, target.weight.span().start),
-                known.join(", ")
-            )
-        })?;
-    Label::new(index, weight).map_err(|e| anyhow!("{path}: target: {e}"))
-}
-
 /// The hands cross the workspace at `runtime.skills.transit_height_m`
 /// above the table, over objects they have not touched as well as marked
 /// ones, so the hand's underside (the planner's hand box) must clear the
@@ -580,6 +508,7 @@ fn check_transit_height(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use handsight_perception::WeightClass;
 
     /// A mission file in the project root (so the default config paths
     /// resolve), with `extra` appended.
@@ -597,6 +526,7 @@ mod tests {
         assert_eq!(m.spec.name, "mission");
         assert_eq!(m.spec.target.object, 0);
         assert_eq!(m.spec.target.weight, WeightClass::Light);
+        assert_eq!(m.spec.target_mass_kg, Some(0.07));
         assert_eq!(m.spec.class_names.len(), OBJECT_CLASSES);
         assert_eq!(m.spec.evidence_policy, FusionRule::MaxConfidence);
         assert_eq!(m.spec.seed, 3);

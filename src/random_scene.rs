@@ -7,7 +7,8 @@ use anyhow::anyhow;
 use handsight_perception::Label;
 use handsight_sim::{Catalogue, Noise, Placement, Scene, SceneArea};
 
-use crate::mission_file::{weight_of_sim, TargetPresence};
+use crate::mission_file::TargetPresence;
+use crate::mission_target::weight_of_sim;
 
 /// Seed stream of the random scene's target placement (the sim's scatter
 /// uses its own).

@@ -13,7 +13,7 @@ use handsight_perception::{Label, WeightClass, NEGATIVE_OBJECT};
 use handsight_sim::{Catalogue, GroundTruth, ObjectShape, SimRobot};
 use nalgebra::{Point3, Vector3};
 
-use crate::mission_file::weight_of_sim;
+use crate::mission_target::weight_of_sim;
 
 /// Rise above its start that counts an object as lifted, m (the lift is
 /// 10 cm; a push may tip an object by a few centimetres).

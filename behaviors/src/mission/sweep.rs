@@ -15,7 +15,7 @@ use super::{ContactState, MissionError, MissionWorld, Recognised, SafetyLimits};
 use crate::skills::{max_cell_force_n, move_through, robot_pose, skin_guard_away, SkillsConfig};
 
 /// `hand`'s wrist force in the world frame, N (the hand's weight included).
-fn wrist_force_world_n(w: &MissionWorld, hand: Hand) -> Vector3<f64> {
+pub(super) fn wrist_force_world_n(w: &MissionWorld, hand: Hand) -> Vector3<f64> {
     let h = &w.observation.hands[hand];
     h.pose.to_isometry().rotation * h.wrist_wrench.force
 }

@@ -4,16 +4,56 @@
 //! wrist (`mission::drag`); and which points count as marked.
 
 use handsight_planning::CollisionRegion;
-use handsight_robot::Hand;
+use handsight_robot::{Hand, HandObservation, Observation};
 use nalgebra::{Point3, Vector3};
 
-use super::perceive::{hand_near_surfaces, on_hand, without_other_hand};
-use super::{MissionError, MissionWorld};
+use super::perceive::{hand_near_surfaces, on_hand};
+use super::sweep::wrist_force_world_n;
+use super::{MissionError, MissionSpec, MissionWorld};
+
+/// Which points a sweeping hand's cells see may be an object to meet:
+/// above the table's band (`runtime.table_contact_band_m`), not marked
+/// ([`counts_as_marked`]) and not on the other hand (its box grown by
+/// `runtime.other_hand_margin_m`).
+struct ObjectPoints<'a> {
+    table_top_m: f64,
+    bounds: [[f64; 2]; 2],
+    regions: &'a [CollisionRegion],
+    other: &'a HandObservation,
+    other_half_m: [f64; 3],
+    other_margin_m: f64,
+}
+
+impl<'a> ObjectPoints<'a> {
+    /// For `hand`, from the world's table height and map bounds, its
+    /// `observation` and `spec` (taken apart, so that the caller may
+    /// borrow the world's other fields meanwhile).
+    fn new(
+        (table_z_m, bounds): (f64, [[f64; 2]; 2]),
+        observation: &'a Observation,
+        spec: &MissionSpec,
+        hand: Hand,
+        regions: &'a [CollisionRegion],
+    ) -> Self {
+        Self {
+            table_top_m: table_z_m + spec.runtime.table_contact_band_m,
+            bounds,
+            regions,
+            other: &observation.hands[hand.other()],
+            other_half_m: spec.planning.hand.half_extents_m,
+            other_margin_m: spec.runtime.other_hand_margin_m,
+        }
+    }
+
+    fn admits(&self, p: &Point3<f64>) -> bool {
+        p.z > self.table_top_m
+            && !counts_as_marked(p, self.bounds, self.regions)
+            && !on_hand(p, self.other, self.other_half_m, self.other_margin_m)
+    }
+}
 
 /// The points `hand`'s cells see at raw proximity above
-/// `runtime.near_proximity_raw` that lie within the map's bounds, outside
-/// every collision region (grown by 1 cm, as the sweep's contacts are
-/// judged) and off the other hand.
+/// `runtime.near_proximity_raw` that may be an object ([`ObjectPoints`]).
 pub(super) fn near_unmarked(
     w: &MissionWorld,
     hand: Hand,
@@ -23,48 +63,50 @@ pub(super) fn near_unmarked(
     if rt.near_proximity_raw >= 1.0 {
         return Ok(Vec::new());
     }
-    let obs = &w.observation.hands[hand];
     let seen = hand_near_surfaces(
-        obs,
+        &w.observation.hands[hand],
         &w.spec.perception,
         rt.near_proximity_raw,
         w.table_z_m(),
         rt.table_contact_band_m,
     )?;
-    let seen = without_other_hand(
-        seen,
-        &w.observation.hands[hand.other()],
-        w.spec.planning.hand.half_extents_m,
-        rt.other_hand_margin_m,
+    let points = ObjectPoints::new(
+        (w.table_z_m(), w.map_bounds_xy_m()),
+        &w.observation,
+        &w.spec,
+        hand,
+        regions,
     );
-    let bounds = w.map_bounds_xy_m();
     Ok(seen
         .points_m
         .iter()
         .map(|p| Point3::from(*p))
-        .filter(|p| !counts_as_marked(p, bounds, regions))
+        .filter(|p| points.admits(p))
         .collect())
 }
 
 /// The points `hand`'s riding watch reports this frame (see
 /// `mission::riding`): seen ahead at an unchanged distance while the hand
-/// advanced, not the table, not marked (as `near_unmarked` judges), not
-/// the other hand.
+/// advanced, where they may be an object ([`ObjectPoints`]).
 pub(super) fn riding_unmarked(
     w: &mut MissionWorld,
     hand: Hand,
     regions: &[CollisionRegion],
 ) -> Vec<Point3<f64>> {
-    let rt = &w.spec.runtime;
-    let table_top = w.table_z_m() + rt.table_contact_band_m;
-    let bounds = w.map_bounds_xy_m();
-    let other = &w.observation.hands[hand.other()];
-    let (half, margin) = (w.spec.planning.hand.half_extents_m, rt.other_hand_margin_m);
-    let counts = |p: &Point3<f64>| {
-        p.z > table_top && !counts_as_marked(p, bounds, regions) && !on_hand(p, other, half, margin)
-    };
-    let now = w.observation.time_s;
-    w.riding[hand].update(&w.observation.hands[hand], now, &rt.riding(), counts)
+    let table_and_bounds = (w.table_z_m(), w.map_bounds_xy_m());
+    let MissionWorld {
+        riding,
+        observation,
+        spec,
+        ..
+    } = w;
+    let points = ObjectPoints::new(table_and_bounds, observation, spec, hand, regions);
+    riding[hand].update(
+        &observation.hands[hand],
+        observation.time_s,
+        &spec.runtime.riding(),
+        |p| points.admits(p),
+    )
 }
 
 /// Where `hand` steps when its drag watch (see `mission::drag`) finds it
@@ -82,11 +124,8 @@ pub(super) fn drag_step(
         return None;
     }
     let h = &w.observation.hands[hand];
-    let rotation = h.pose.to_isometry().rotation;
-    let (force, torque) = (
-        rotation * h.wrist_wrench.force,
-        rotation * h.wrist_wrench.torque,
-    );
+    let force = wrist_force_world_n(w, hand);
+    let torque = h.pose.to_isometry().rotation * h.wrist_wrench.torque;
     let now = w.observation.time_s;
     let rt = &w.spec.runtime;
     let drag = w.drag[hand].update(h, force, torque, now, &rt.drag())?;

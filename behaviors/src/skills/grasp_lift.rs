@@ -76,6 +76,12 @@ impl LoadWindow {
         })
     }
 
+    /// Whether `load_n` is inside the window (as [`LoadWindow::refusal`]
+    /// judges it).
+    pub fn contains(&self, load_n: f64) -> bool {
+        !(load_n > self.max_n || load_n < self.min_n)
+    }
+
     /// Why `load_n` is refused, or `None` when it is inside the window.
     pub fn refusal(&self, load_n: f64) -> Option<String> {
         if load_n > self.max_n {
@@ -387,7 +393,7 @@ impl GraspLiftHold {
     /// down again).
     pub fn weighed_out_n(&self) -> Option<f64> {
         match (self.weighed_n, self.expected_load) {
-            (Some(load), Some(w)) if w.refusal(load).is_some() => Some(load),
+            (Some(load), Some(w)) if !w.contains(load) => Some(load),
             _ => None,
         }
     }
@@ -424,6 +430,7 @@ mod tests {
         assert!(can.refusal(0.922).unwrap().starts_with("over"));
         assert!(can.refusal(0.40).unwrap().starts_with("under"));
         assert_eq!(can.refusal(0.634), None);
+        assert!(can.contains(0.634) && !can.contains(0.922) && !can.contains(0.40));
         // No mass: the class's heaviest plus the tolerance, no lower bound.
         let medium = LoadWindow::for_target(WeightClass::Medium, None, 9.81, &skills).unwrap();
         assert!((medium.max_n - (0.3 * 9.81 + 0.5)).abs() < 1e-9);
