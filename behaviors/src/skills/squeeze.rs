@@ -43,10 +43,9 @@ pub struct VerificationSqueeze {
     closing_timeout_s: f64,
     contact_force_n: PerHand<f64>,
     tare: PerHand<Wrench>,
-    /// Sum and count of the wrists' summed world-z force over the
-    /// approach's frames with both hands past their transit, touching
-    /// nothing.
-    free_wrists_z: (f64, usize),
+    /// The wrists' summed world-z force in each of the approach's frames
+    /// with both hands past their transit, touching nothing.
+    free_wrists_z: Vec<f64>,
     centre_check: Option<CentreCheck>,
     approach_touch: Option<ApproachTouch>,
 }
@@ -122,7 +121,7 @@ impl VerificationSqueeze {
             closing_timeout_s: skills.timeout_s(closing_nominal_s),
             contact_force_n: PerHand::default(),
             tare: PerHand::default(),
-            free_wrists_z: (0.0, 0),
+            free_wrists_z: Vec::new(),
             centre_check: None,
             approach_touch: None,
         })
@@ -229,8 +228,7 @@ impl VerificationSqueeze {
                     .into_iter()
                     .all(|h| self.paths[h].reached() >= 2 && !touched(&obs.hands[h], &self.skills))
                 {
-                    self.free_wrists_z.0 += wrists_world_z_n(obs);
-                    self.free_wrists_z.1 += 1;
+                    self.free_wrists_z.push(wrists_world_z_n(obs));
                 }
                 for hand in Hand::BOTH {
                     // A hand that touches something on the way (the object
@@ -393,13 +391,15 @@ impl VerificationSqueeze {
     }
 
     /// The two wrists' summed vertical force (world frame, N) with the
-    /// hands free: its mean over the approach's frames from above the
+    /// hands free: its median over the approach's frames from above the
     /// approach poses down and in, both hands touching nothing (`None`
     /// without such a frame). The hands' own weight, which a lift is
-    /// weighed against.
+    /// weighed against. The median, not the mean: a hand pressing down
+    /// on something with a part no cell covers reads lighter for those
+    /// frames (seen: 1.5 N for half a second, which took the mean 1.3 N
+    /// off and weighed out the can it then lifted).
     pub fn free_wrists_z_n(&self) -> Option<f64> {
-        let (sum, n) = self.free_wrists_z;
-        (n > 0).then(|| sum / n as f64)
+        median(&self.free_wrists_z)
     }
 
     /// The step it is at: approaching, closing, recording or holding.
@@ -415,5 +415,36 @@ impl VerificationSqueeze {
     /// Whether both hands have touched (closing turned to regulation).
     pub fn touching(&self) -> bool {
         matches!(self.phase, Phase::Recording | Phase::Holding)
+    }
+}
+
+/// The median of `values` (the mean of the middle two for an even count;
+/// `None` for none).
+fn median(values: &[f64]) -> Option<f64> {
+    let mut v = values.to_vec();
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => Some(v[n / 2]),
+        _ => Some(0.5 * (v[n / 2 - 1] + v[n / 2])),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::median;
+
+    #[test]
+    fn the_median_of_the_free_readings_ignores_a_light_stretch() {
+        assert_eq!(median(&[]), None);
+        assert_eq!(median(&[-15.6]), Some(-15.6));
+        assert_eq!(median(&[-15.7, -15.5]), Some(-15.6));
+        // Ten frames standing free and four with a hand resting 1.5 N on
+        // something no cell covers: the mean would read 0.43 N lighter.
+        let mut z = vec![-15.6; 10];
+        z.extend([-14.1; 4]);
+        assert_eq!(median(&z), Some(-15.6));
+        assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
     }
 }
