@@ -3,8 +3,10 @@
 //! recognised by its estimated centre (a decided one is passed over, an
 //! undecided one taken up, never pushed and classified as new); centre
 //! estimates stay on the table; a candidate whose verification failed
-//! before classifying it stays undecided for a second try; and the
-//! end-of-search revisit ranks contacts by the target's probability.
+//! before classifying it stays undecided for a second try; the
+//! end-of-search revisit ranks contacts by the target's probability; going
+//! round or grasping a contact, its own object's marks are no obstacles;
+//! and a note the tree's retries repeat at once is kept once.
 
 mod mission_common;
 
@@ -12,6 +14,7 @@ use handsight_behaviors::mission::{ContactState, Mission, MissionWorld, PushReco
 use handsight_perception::{
     ClassVote, Label, Posterior, Vote, WeightClass, OBJECT_CLASSES, WEIGHT_CLASSES,
 };
+use handsight_planning::{CollisionRegion, ObjectId, ObjectLabel, TactileFrame};
 use handsight_robot::Hand;
 use handsight_sim::SimRobot;
 use mission_common::*;
@@ -230,4 +233,115 @@ fn the_target_probability_ranks_a_misread_target_above_a_plain_non_target() {
         .unwrap()
         .target_probability(&target, &fusion);
     assert!(p_doubt > 10.0 * p_plain, "{p_doubt} vs {p_plain}");
+}
+
+/// Marks an object standing at `(x, y)`, `2 half` across (m), in the map
+/// (its four faces felt), for contact `id`.
+fn mark_box(w: &mut MissionWorld, id: u32, (x, y): (f64, f64), half: [f64; 2]) -> ObjectId {
+    let table = w.table_z_m();
+    let mut contacts = Vec::new();
+    for i in -10..=10 {
+        for k in 0..4 {
+            let u = i as f64 / 10.0;
+            let z = table + 0.01 + 0.02 * k as f64;
+            contacts.extend([
+                Point3::new(x + u * half[0], y - half[1], z),
+                Point3::new(x + u * half[0], y + half[1], z),
+                Point3::new(x - half[0], y + u * half[1], z),
+                Point3::new(x + half[0], y + u * half[1], z),
+            ]);
+        }
+    }
+    w.map
+        .integrate(&[TactileFrame {
+            contacts,
+            ..Default::default()
+        }])
+        .unwrap();
+    let label = ObjectLabel {
+        class: "mug".into(),
+        confidence: 0.95,
+        is_target: false,
+    };
+    let seed = Point3::new(x - half[0], y, table + 0.03);
+    assert!(w.mark_contact_at(id, &[seed], label, false));
+    w.contact(id).unwrap().marks[0]
+}
+
+#[test]
+fn obstacles_to_a_contact_leave_out_its_own_object_and_keep_its_neighbours() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let mug = class_of("mug");
+    // Pushed along +x at x = 0.20: its centre is estimated at (0.24, -0.15).
+    let here = contact(
+        &mut w,
+        0.20,
+        -0.15,
+        vec![push(mug, WeightClass::Light, 0.6)],
+    );
+    let other = contact(
+        &mut w,
+        0.31,
+        0.10,
+        vec![push(mug, WeightClass::Light, 0.97)],
+    );
+    let stale = contact(
+        &mut w,
+        0.22,
+        -0.02,
+        vec![push(mug, WeightClass::Light, 0.97)],
+    );
+    // Its own mark where it stood before a push moved it 25 cm.
+    let own = mark_box(&mut w, here, (0.10, 0.10), [0.03, 0.03]);
+    let neighbour = mark_box(&mut w, other, (0.34, 0.10), [0.03, 0.03]);
+    // Another contact's mark reaching over this object's centre, though
+    // its own centre is 11 cm away.
+    let same = mark_box(&mut w, stale, (0.24, -0.02), [0.02, 0.13]);
+    let objects = |regions: &[CollisionRegion]| {
+        let mut o: Vec<ObjectId> = regions.iter().filter_map(|r| r.object).collect();
+        o.sort();
+        o
+    };
+    let sorted = |mut v: Vec<ObjectId>| {
+        v.sort();
+        v
+    };
+    let centre = w.contact_centre_m(here).unwrap();
+    assert!((centre.x - 0.24).abs() < 1e-9, "{centre:?}");
+    let same_centre = w.map.object_bounds(same).unwrap().centre_m();
+    assert!((same_centre.y - centre.y).abs() > 0.07, "{same_centre:?}");
+    assert_eq!(
+        objects(&w.obstacles_to(here, Some(&centre), 0.0)),
+        vec![neighbour]
+    );
+    // Without a centre only its own marks are left out.
+    assert_eq!(
+        objects(&w.obstacles_to(here, None, 0.0)),
+        sorted(vec![neighbour, same])
+    );
+    // From the neighbour, this contact's object is an obstacle.
+    let far = w.contact_centre_m(other).unwrap();
+    assert_eq!(
+        objects(&w.obstacles_to(other, Some(&far), 0.0)),
+        sorted(vec![own, same])
+    );
+    // The margin grows every region kept.
+    let grown = w.obstacles_to(here, Some(&centre), 0.02);
+    let bare = w.obstacles_to(here, Some(&centre), 0.0);
+    assert!((grown[0].min_m.x - (bare[0].min_m.x - 0.02)).abs() < 1e-12);
+    assert!((grown[0].max_m.y - (bare[0].max_m.y + 0.02)).abs() < 1e-12);
+}
+
+#[test]
+fn a_note_repeated_at_the_same_time_is_kept_once() {
+    let m = mission();
+    let mut w = m.world().lock();
+    let before = w.notes.len();
+    for _ in 0..3 {
+        w.note("re-push of contact 4: none planned");
+    }
+    w.note("re-push of contact 5: none planned");
+    w.note("re-push of contact 4: none planned");
+    assert_eq!(w.notes.len(), before + 3, "{:#?}", w.notes);
 }

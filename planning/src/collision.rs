@@ -75,6 +75,12 @@ impl CollisionRegion {
         }
     }
 
+    /// Whether `p` lies within the region's table-plane footprint
+    /// (bounds included; its height ignored).
+    pub fn contains_xy(&self, p: &Point3<f64>) -> bool {
+        (self.min_m.x..=self.max_m.x).contains(&p.x) && (self.min_m.y..=self.max_m.y).contains(&p.y)
+    }
+
     /// The region's top.
     pub fn height_m(&self) -> f64 {
         self.max_m.z

@@ -12,7 +12,10 @@
 //! push would touch a known collision region (checked with parry) or leave
 //! the allowed area is skipped, and so is one that would push the object's
 //! centre out of its area ([`RepushPlanner::with_object_area`], e.g. the
-//! map: an object pushed off the searched table cannot be grasped).
+//! map: an object pushed off the searched table cannot be grasped). A
+//! region the hand already overlaps where it stands (the margin of a
+//! marked neighbour beside what it pushes) blocks only what follows the
+//! back-off: backing off is the way out of it.
 //!
 //! The same search serves a first push that would push the object out:
 //! [`RepushPlanner::first_from_another_side`] goes round to a side that
@@ -20,7 +23,7 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::{Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::{CollisionRegion, HandShape, NormalSource, PlanningError, PushConfig, PushPlan};
 
@@ -321,10 +324,7 @@ impl RepushPlanner {
                     return None;
                 }
                 inside_once = true;
-                let free = self
-                    .hand
-                    .first_path_collision(&self.rotation, &all, regions)
-                    .is_none();
+                let free = self.path_clear(&all, regions);
                 free.then_some(Side {
                     side_rad: side,
                     path,
@@ -339,6 +339,31 @@ impl RepushPlanner {
             }
         }
         Err(why)
+    }
+
+    /// Whether the hand can follow `path` (its start where it stands, then
+    /// the back-off) touching none of `regions`. A region the hand already
+    /// overlaps where it stands (a marked neighbour's margin, beside the
+    /// object it pushes) does not block the back-off, the way out of it:
+    /// from the back-off's end on, the path must be clear of every region.
+    fn path_clear(&self, path: &[Point3<f64>], regions: &[CollisionRegion]) -> bool {
+        let (Some(start), Some(rest)) = (path.first(), path.get(1..)) else {
+            return true;
+        };
+        let at_start = Isometry3::from_parts(Translation3::from(start.coords), self.rotation);
+        let outside: Vec<CollisionRegion> = regions
+            .iter()
+            .filter(|r| !self.hand.intersects(&at_start, r))
+            .copied()
+            .collect();
+        let first_leg = &path[..path.len().min(2)];
+        self.hand
+            .first_path_collision(&self.rotation, first_leg, &outside)
+            .is_none()
+            && self
+                .hand
+                .first_path_collision(&self.rotation, rest, regions)
+                .is_none()
     }
 
     /// Back off radially to `radius`, then round the circle from `here` to

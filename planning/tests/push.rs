@@ -6,7 +6,7 @@ use handsight_planning::{
     plan_push, Arm, ArmRegion, CollisionRegion, HandShape, NormalSource, PushConfig, RepushOutcome,
     RepushPlanner, SideRejections,
 };
-use nalgebra::{Point3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 
 const HX: f64 = 0.02;
 
@@ -178,6 +178,56 @@ fn re_pushes_never_pass_through_a_known_collision_region() {
         used.iter().all(|s| angle_between(*s, -FRAC_PI_2) > 1e-6),
         "the blocked side was used"
     );
+}
+
+#[test]
+fn a_marked_neighbour_the_hand_already_stands_in_blocks_only_what_follows_the_back_off() {
+    let cfg = PushConfig::default();
+    let (hand, contacts) = box_side([-1.0, 0.0]);
+    let first = plan_push(&hand, &contacts, None, &cfg).unwrap();
+    let shape = HandShape {
+        half_extents_m: Vector3::new(HX, 0.045, 0.08),
+    };
+    let at = first.end_m;
+    let centre = Point3::new(0.65, 0.0, 0.085);
+    // A neighbour's grown region beside the box, overlapping the hand's
+    // front edge where it stands (5 mm in x, 5 mm in y); backing off 2 cm
+    // in -x leaves it.
+    let neighbour = CollisionRegion {
+        min_m: Point3::new(at.x + HX - 0.005, -0.08, 0.0),
+        max_m: Point3::new(at.x + 0.04, -0.045 + 0.005, 0.2),
+        object: None,
+    };
+    let here = Isometry3::from_parts(Translation3::from(at.coords), UnitQuaternion::identity());
+    assert!(shape.intersects(&here, &neighbour));
+    let mut planner = RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg).unwrap();
+    let RepushOutcome::Planned(plan) = planner.next(&at, &centre, &[neighbour], None).unwrap()
+    else {
+        panic!("no re-push from beside the neighbour");
+    };
+    // From the back-off's end on, the way is clear of it, as is the push.
+    let mut rest = plan.reposition_m[1..].to_vec();
+    rest.push(plan.push.end_m);
+    assert_eq!(
+        shape.first_path_collision(&UnitQuaternion::identity(), &rest, &[neighbour]),
+        None
+    );
+    // A neighbour the hand does not stand in still blocks the back-off.
+    let beside = CollisionRegion {
+        min_m: Point3::new(at.x - 0.03, -0.08, 0.0),
+        max_m: Point3::new(at.x - HX - 0.005, -0.045 + 0.005, 0.2),
+        object: None,
+    };
+    assert!(!shape.intersects(&here, &beside));
+    let mut planner = RepushPlanner::new(&first, shape, UnitQuaternion::identity(), &cfg).unwrap();
+    if let RepushOutcome::Planned(plan) = planner.next(&at, &centre, &[beside], None).unwrap() {
+        let mut all = plan.reposition_m.clone();
+        all.push(plan.push.end_m);
+        assert_eq!(
+            shape.first_path_collision(&UnitQuaternion::identity(), &all, &[beside]),
+            None
+        );
+    }
 }
 
 #[test]

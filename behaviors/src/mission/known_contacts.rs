@@ -5,7 +5,8 @@
 //! classifies it again (another chance for a confident error, and a push
 //! that may shove it further).
 
-use handsight_planning::ObjectLabel;
+use handsight_perception::NEGATIVE_OBJECT;
+use handsight_planning::{CollisionRegion, ObjectId, ObjectLabel};
 use handsight_robot::Hand;
 use nalgebra::Point3;
 
@@ -33,6 +34,49 @@ impl MissionWorld {
         let s = g.voxel_size_m();
         let d = g.dims();
         [[o.x, o.y], [o.x + d[0] as f64 * s, o.y + d[1] as f64 * s]]
+    }
+
+    /// The map's marked regions, grown by `margin_m`, that are obstacles
+    /// to handling contact `id` (going round it to push it again, or
+    /// grasping it) with its object centred at `centre` (table plane):
+    /// all but the contact's own marks, marks that hold `centre` or are
+    /// centred within `runtime.same_object_radius_m` of it (another side
+    /// of the same object, marked before it was recognised, or a
+    /// neighbour's bounds grown over it), and marks the classifier called
+    /// `negative` (no object: a phantom contact, or one that moved away).
+    /// Kept, such a region would block every way round and every grasp.
+    pub fn obstacles_to(
+        &self,
+        id: u32,
+        centre: Option<&Point3<f64>>,
+        margin_m: f64,
+    ) -> Vec<CollisionRegion> {
+        let own = self
+            .contact(id)
+            .map(|c| c.marks.clone())
+            .unwrap_or_default();
+        let radius = self.spec.runtime.same_object_radius_m;
+        let negative = self.spec.class_names.get(NEGATIVE_OBJECT);
+        let is_negative = |o: ObjectId| {
+            self.map
+                .object(o)
+                .is_ok_and(|m| negative == Some(&m.label().class))
+        };
+        let this_object = |r: &CollisionRegion| {
+            centre.is_some_and(|c| {
+                let m = nalgebra::center(&r.min_m, &r.max_m);
+                r.contains_xy(c) || (m.x - c.x).hypot(m.y - c.y) < radius
+            })
+        };
+        self.map
+            .collision_regions_with_margin(margin_m)
+            .into_iter()
+            .filter(|r| {
+                r.object
+                    .is_none_or(|o| !own.contains(&o) && !is_negative(o))
+            })
+            .filter(|r| !this_object(r))
+            .collect()
     }
 
     /// Where contact `id`'s object is estimated to be now (see

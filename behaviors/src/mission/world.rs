@@ -206,10 +206,15 @@ impl MissionWorld {
         Point3::from(self.observation.hands[hand].pose.position_m)
     }
 
-    /// Adds a time-stamped note.
+    /// Adds a time-stamped note, unless it repeats the last one word for
+    /// word at the same time (a node the tree retries at once, such as a
+    /// re-push with no free side, would write it once per attempt).
     pub fn note(&mut self, text: impl std::fmt::Display) {
         let t = self.observation.time_s;
-        self.notes.push(format!("[{t:.2} s] {text}"));
+        let note = format!("[{t:.2} s] {text}");
+        if self.notes.last() != Some(&note) {
+            self.notes.push(note);
+        }
     }
 
     /// The table height (the map's floor), m.

@@ -138,7 +138,7 @@ impl StatefulAction for PushClassify {
         };
         let other = match centre {
             Some(centre) => {
-                let (area, regions) = going_round_limits(&w, hand);
+                let (area, regions) = going_round_limits(&w, hand, id, &centre);
                 planner.first_from_another_side(&here, &centre, &regions, Some(area))
             }
             None => Ok(RepushOutcome::NoFreeSide(Default::default())),

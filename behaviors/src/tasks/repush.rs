@@ -2,7 +2,7 @@
 
 use handsight_planning::{CollisionRegion, RepushOutcome, RepushPlan};
 use handsight_robot::{EePose, Hand};
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion};
 
 use crate::mission::{
     arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle, MissionWorld, CENTRE_POINTS,
@@ -28,9 +28,15 @@ const OTHER_HAND_CLEARANCE_M: f64 = 0.02;
 /// z, plus [`OTHER_HAND_CLEARANCE_M`], from the table up past its arm).
 /// A sweeping other hand that moves in meanwhile holds still while it
 /// senses this one (the sweep's rule for the other hand near).
+///
+/// The marked regions of contact `id`'s own object, round `centre`, are
+/// no obstacles ([`MissionWorld::obstacles_to`]): the way round keeps the
+/// hand's distance from the centre, and kept, they would block every side.
 pub(super) fn going_round_limits(
     w: &MissionWorld,
     hand: Hand,
+    id: u32,
+    centre: &Point3<f64>,
 ) -> ([[f64; 2]; 2], Vec<CollisionRegion>) {
     let limits = &w.spec.limits;
     let (lo, hi) = (limits.workspace_min_m, limits.workspace_max_m);
@@ -48,7 +54,7 @@ pub(super) fn going_round_limits(
         w.table_z_m(),
         other.z + half[2] + 1.0,
     );
-    let mut obstacles = w.map.collision_regions();
+    let mut obstacles = w.obstacles_to(id, Some(centre), w.map.collision_margin_m());
     obstacles.push(column);
     (area, obstacles)
 }
@@ -120,10 +126,9 @@ impl StatefulAction for Repush {
         let mut w = need(&self.handle, "Repush")?.lock();
         let here = w.hand_point(hand);
         let orientation = w.observation.hands[hand].pose.orientation;
-        let (area, regions) = going_round_limits(&w, hand);
         let planning = w.spec.planning.clone();
         let skills = w.spec.runtime.skills.clone();
-        let Some(c) = w.contact_mut(id) else {
+        let Some(c) = w.contact(id) else {
             return Err(NodeError::new(format!("Repush: no contact {id}")));
         };
         if c.pushes.len() as i64 > max {
@@ -131,11 +136,15 @@ impl StatefulAction for Repush {
         }
         // Round the centre of the side the last push felt.
         let centre = c.last_side_centre_m(CENTRE_POINTS, &planning.push);
-        let (Some(planner), Some(centre)) = (c.repush.as_mut(), centre) else {
+        let (true, Some(centre)) = (c.repush.is_some(), centre) else {
             w.note(format!(
                 "re-push of contact {id}: no re-push planner, no push yet or no centre"
             ));
             return Ok(NodeStatus::Failure);
+        };
+        let (area, regions) = going_round_limits(&w, hand, id, &centre);
+        let Some(planner) = w.contact_mut(id).and_then(|c| c.repush.as_mut()) else {
+            return Err(NodeError::new(format!("Repush: no contact {id}")));
         };
         let plan = match planner.next(&here, &centre, &regions, Some(area)) {
             Ok(RepushOutcome::Planned(plan)) => plan,

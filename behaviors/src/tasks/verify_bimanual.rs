@@ -1,8 +1,7 @@
 //! `VerifyBimanual`: both hands grasp the candidate and classify it
 //! together (paper 003, III-B c).
 
-use handsight_perception::NEGATIVE_OBJECT;
-use handsight_planning::{synthesize_bimanual_grasp, CollisionRegion, GraspSynthesis, ObjectId};
+use handsight_planning::{synthesize_bimanual_grasp, CollisionRegion, GraspSynthesis};
 use handsight_robot::PerHand;
 
 use handsight_planning::{estimate_object_centre, PushConfig};
@@ -80,43 +79,16 @@ fn touched_region(points_m: &[Point3<f64>], table_z_m: f64, margin_m: f64) -> Co
 /// squeeze (RUNNING), or notes why there is no feasible grasp (FAILURE).
 /// Obstacles: the map's marked objects, grown by `grasp.obstacle_margin_m`
 /// (0: the guarded approach re-plans on a touch, so it need not keep the
-/// sweeps' margin), less the candidate's own marks, marks centred within
-/// `same_object_radius_m` of it and `negative` ones; and what hands touched
-/// on their way to its earlier grasps.
+/// sweeps' margin), less those of the candidate itself
+/// ([`MissionWorld::obstacles_to`]); and what hands touched on their way
+/// to its earlier grasps.
 fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStatus, NodeError> {
     let c = w
         .contact(id)
         .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
-    // The candidate's own marks, marks whose centre lies within
-    // `same_object_radius_m` of its estimated centre (another side of
-    // it, marked before it was recognised), and marks the classifier
-    // called `negative` (no object: a phantom contact, or one that
-    // moved away) are not obstacles to its grasp. The hands' approach
-    // is guarded, so a touch on the way still ends it.
-    let own = c.marks.clone();
     let centre = w.contact_centre_m(id);
-    let radius = w.spec.runtime.same_object_radius_m;
-    let negative = w.spec.class_names.get(NEGATIVE_OBJECT).cloned();
-    let is_negative = |o: ObjectId| {
-        w.map
-            .object(o)
-            .is_ok_and(|m| negative.as_deref() == Some(m.label().class.as_str()))
-    };
-    let mut regions: Vec<_> = w
-        .map
-        .collision_regions_with_margin(w.spec.planning.grasp.obstacle_margin_m)
-        .into_iter()
-        .filter(|r| {
-            r.object
-                .is_none_or(|o| !own.contains(&o) && !is_negative(o))
-        })
-        .filter(|r| {
-            centre.is_none_or(|c| {
-                let m = nalgebra::center(&r.min_m, &r.max_m);
-                ((m.x - c.x).powi(2) + (m.y - c.y).powi(2)).sqrt() >= radius
-            })
-        })
-        .collect();
+    let margin = w.spec.planning.grasp.obstacle_margin_m;
+    let mut regions = w.obstacles_to(id, centre.as_ref(), margin);
     regions.extend(c.approach_obstacles.iter().copied());
     let cloud = grasp_cloud(c, &w.spec.planning.push);
     let synthesis = synthesize_bimanual_grasp(&cloud, &regions, w.table_z_m(), &w.spec.planning)
