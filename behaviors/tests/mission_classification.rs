@@ -14,11 +14,12 @@ use mission_common::*;
 const LONE_CAN: &str =
     "[[object]]\nname = \"tomato_soup_can\"\nweight = \"light\"\nposition_m = [0.25, 0.15]\n";
 
-/// Right every time, but only 0.6-0.8 confident: below tau_cls = 0.9.
-fn unsure(seed: u64) -> MissionClassifier<SimRobot> {
+/// Right every time, but only 0.6-0.8 confident: below tau_cls = 0.9;
+/// verification right at a confidence drawn from `verification`.
+fn unsure(seed: u64, verification: [f64; 2]) -> MissionClassifier<SimRobot> {
     MissionClassifier::Calibrated {
         single_hand: calibrated(1.0, [0.6, 0.8], seed),
-        verification: calibrated(1.0, [0.95, 1.0], seed + 1),
+        verification: calibrated(1.0, verification, seed + 1),
         truth: Box::new(SimTruth),
     }
 }
@@ -30,6 +31,17 @@ fn run(policy: FusionRule, seed: u64) -> Mission<SimRobot> {
 /// `max_revisits` 0 is paper 003's flow, which ends `not_found` once the
 /// search is over.
 fn run_with_revisits(policy: FusionRule, seed: u64, max_revisits: u32) -> Mission<SimRobot> {
+    run_verified(policy, seed, max_revisits, [0.95, 1.0])
+}
+
+/// The lone can, its pushes unsure, its verifications `verification`
+/// confident.
+fn run_verified(
+    policy: FusionRule,
+    seed: u64,
+    max_revisits: u32,
+    verification: [f64; 2],
+) -> Mission<SimRobot> {
     let config = sim_config(seed);
     let scene = scene(LONE_CAN, &config);
     let robot = SimRobot::new(config, &scene).unwrap();
@@ -37,7 +49,7 @@ fn run_with_revisits(policy: FusionRule, seed: u64, max_revisits: u32) -> Missio
     spec.evidence_policy = policy;
     spec.limits.time_limit_s = 200.0;
     spec.runtime.max_revisits = max_revisits;
-    let mut m = Mission::new(spec, robot, unsure(seed)).unwrap();
+    let mut m = Mission::new(spec, robot, unsure(seed, verification)).unwrap();
     run_to_end(&mut m);
     m
 }
@@ -97,6 +109,39 @@ fn the_end_of_search_revisit_verifies_an_unsure_target_and_retrieves_it() {
     let id = report.identified.as_ref().unwrap();
     assert!(id.verification.is_some());
     assert!(report.contacts.iter().all(|c| c.pushes.len() <= 4));
+}
+
+#[test]
+fn a_revisited_target_the_verification_doubted_is_revisited_once_more_and_no_more() {
+    // Verification names the can, but below its 0.8 threshold every time:
+    // the revisit takes the can up a second time (a verification left),
+    // never a third, and the mission ends not found.
+    let m = run_verified(FusionRule::MaxConfidence, 41, 3, [0.6, 0.75]);
+    let report = m.report(0.0);
+    let revisits: Vec<String> = m
+        .notes()
+        .into_iter()
+        .filter(|n| n.contains("revisiting contact"))
+        .collect();
+    eprintln!("{:?}: {}; {revisits:#?}", report.outcome, report.reason);
+    assert_eq!(
+        report.outcome,
+        MissionOutcome::NotFound,
+        "{}",
+        report.reason
+    );
+    let w = m.world().lock();
+    let can = w
+        .contacts
+        .iter()
+        .max_by_key(|c| c.verification_attempts)
+        .unwrap();
+    assert_eq!(can.revisits, 2, "{revisits:#?}");
+    assert_eq!(can.verification_attempts, 2);
+    assert!(
+        revisits.iter().any(|n| n.contains("again")),
+        "{revisits:#?}"
+    );
 }
 
 #[test]

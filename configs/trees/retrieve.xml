@@ -26,10 +26,12 @@
     centre) does not push it again: a decided one is marked where it
     stands and lifted over; an undecided one is taken up (ExploreLane).
   - When neither arm can sweep any more (every reachable voxel explored):
-    handsight's extension to the paper's flow first revisits up to
-    runtime.max_revisits (2) contacts whose evidence gave the target the
-    most probability (PickRevisit) and verifies each with both hands; only
-    a verification naming the target leads to the grasp. Then not_found.
+    handsight's extension to the paper's flow first makes up to
+    runtime.max_revisits (2) revisits of the contacts whose evidence gave
+    the target the most probability (PickRevisit; one whose verification
+    named the target below the threshold may be revisited once more) and
+    verifies each with both hands; only a verification naming the target
+    leads to the grasp. Then not_found.
 
   Blackboard entries the runtime sets: evidence_policy (max_confidence |
   fused), confidence_threshold (tau_cls), verification_threshold,

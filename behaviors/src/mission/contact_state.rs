@@ -151,8 +151,8 @@ pub struct ContactState {
     /// `point_additions` when `felt` was set: while the two are equal,
     /// nothing has touched the contact since.
     pub felt_at_addition: u64,
-    /// Whether the end-of-search revisit has already taken it up.
-    pub revisited: bool,
+    /// How often the end-of-search revisit has taken it up.
+    pub revisits: u32,
     /// How often a sweep met it again and took it up (undecided).
     pub taken_up: u32,
     /// What a hand touched on its way to one of its verification grasps
@@ -194,7 +194,7 @@ impl ContactState {
             felt: PushTouch::default(),
             point_additions: 0,
             felt_at_addition: 0,
-            revisited: false,
+            revisits: 0,
             taken_up: 0,
             approach_obstacles: Vec::new(),
             weighed_out_n: None,

@@ -137,6 +137,21 @@ impl MissionWorld {
             .is_some_and(|b| b.label == self.spec.target && b.object_confidence >= threshold)
     }
 
+    /// Whether contact `id`'s verification named the target, but below
+    /// `threshold` (so the verification did not decide it), with a
+    /// verification left (`runtime.max_verification_attempts`).
+    pub fn verification_doubts_target(&self, id: u32, threshold: f64) -> bool {
+        let Some(c) = self.contact(id) else {
+            return false;
+        };
+        c.verification_attempts < self.spec.runtime.max_verification_attempts
+            && c.weighed_out_n.is_none()
+            && c.verified_belief(self.spec.evidence_policy, &self.spec.perception.fusion)
+                .ok()
+                .flatten()
+                .is_some_and(|b| b.label == self.spec.target && b.object_confidence < threshold)
+    }
+
     /// Whether contact `id` is still undecided: a candidate whose
     /// verification never classified it, or named the target before the
     /// grasp failed (at most `runtime.max_verification_attempts` tries); or,

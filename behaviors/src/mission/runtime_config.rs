@@ -114,10 +114,11 @@ pub struct RuntimeConfig {
     /// around it straight away, at most this many times per verification;
     /// past that the verification fails as before.
     pub max_grasp_replans: u32,
-    /// Once the search is over without the target, this many of the
-    /// contacts whose evidence gave the target the most probability are
-    /// revisited and verified with both hands before `not_found` (0: the
-    /// paper's flow, which ends there).
+    /// Once the search is over without the target, this many revisits of
+    /// the contacts whose evidence gave the target the most probability
+    /// (each verified with both hands; one whose verification named the
+    /// target below `verification_threshold` may be revisited once more)
+    /// are made before `not_found` (0: the paper's flow, which ends there).
     pub max_revisits: u32,
     /// A contact is revisited only if its evidence gives the target at
     /// least this probability (object and weight).

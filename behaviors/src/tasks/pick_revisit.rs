@@ -1,7 +1,7 @@
 //! `PickRevisit`: before ending `not_found`, pick the contact most likely
 //! to have been the target after all.
 
-use crate::mission::MissionHandle;
+use crate::mission::{ContactState, MissionHandle};
 use crate::tree::leaves::SyncAction;
 use crate::tree::{NodeError, PortSpec, TickCtx};
 
@@ -14,10 +14,15 @@ use super::task_context::need;
 /// whose evidence (every push's voted posterior and the
 /// verification's, multiplied) gives the target (object and weight) the
 /// most probability, if at least `runtime.min_revisit_probability`, and
-/// at most `runtime.max_revisits` contacts per mission. The tree then
-/// verifies it with both hands where it was last touched; only a
-/// verification naming the target leads to the grasp, so a revisit never
-/// lifts what verification does not confirm.
+/// at most `runtime.max_revisits` revisits per mission. A revisited
+/// contact whose verification named the target below
+/// `runtime.verification_threshold` may be picked once more, with a
+/// verification left (`runtime.max_verification_attempts`): the squeeze
+/// doubted it rather than rejected it, as a sweep meeting such a
+/// candidate again would verify it again. The tree then verifies it with
+/// both hands where it was last touched; only a verification naming the
+/// target leads to the grasp, so a revisit never lifts what verification
+/// does not confirm.
 ///
 /// - SUCCESS: `contact` is the contact to revisit (marked as revisited).
 /// - FAILURE: no contact left to revisit (or the budget is spent).
@@ -46,16 +51,20 @@ impl SyncAction for PickRevisit {
         let rt = w.spec.runtime.clone();
         let target = w.spec.target;
         let fusion = w.spec.perception.fusion.clone();
-        let done = w.contacts.iter().filter(|c| c.revisited).count();
-        if done >= rt.max_revisits as usize {
+        let done: u32 = w.contacts.iter().map(|c| c.revisits).sum();
+        if done >= rt.max_revisits {
             return Ok(false);
         }
+        let open = |c: &&ContactState| {
+            c.weighed_out_n.is_none()
+                && match c.revisits {
+                    0 => true,
+                    1 => w.verification_doubts_target(c.id, rt.verification_threshold),
+                    _ => false,
+                }
+        };
         let mut best: Option<(f64, u32)> = None;
-        for c in w
-            .contacts
-            .iter()
-            .filter(|c| !c.revisited && c.weighed_out_n.is_none())
-        {
+        for c in w.contacts.iter().filter(open) {
             let p = c.target_probability(&target, &fusion);
             if p >= rt.min_revisit_probability && best.is_none_or(|(b, _)| p > b) {
                 best = Some((p, c.id));
@@ -64,11 +73,20 @@ impl SyncAction for PickRevisit {
         let Some((p, id)) = best else {
             return Ok(false);
         };
-        if let Some(c) = w.contact_mut(id) {
-            c.revisited = true;
-        }
+        let again = match w.contact_mut(id) {
+            Some(c) => {
+                c.revisits += 1;
+                if c.revisits > 1 {
+                    " again, its verification unsure"
+                } else {
+                    ""
+                }
+            }
+            None => "",
+        };
         w.note(format!(
-            "search over without the target: revisiting contact {id} (target probability {p:.3})"
+            "search over without the target: revisiting contact {id}{again} (target probability \
+             {p:.3})"
         ));
         drop(w);
         ctx.set_output("contact", id as i64)?;
