@@ -231,8 +231,16 @@ fn recorded_baseline(
                 .with_context(|| format!("{file}: runtime.wrist_tare without tool_gravity"))?
                 .try_into()
                 .with_context(|| format!("{file}: runtime.tool_gravity"))?;
+            // Recordings from before the re-seat rule name no relock time:
+            // their missions never re-seated a bias.
             Some(WristTare {
                 outlier_n,
+                relock_s: metadata
+                    .runtime_number("wrist_tare_relock_s")
+                    .unwrap_or(f64::INFINITY),
+                relock_travel_m: metadata
+                    .runtime_number("wrist_tare_relock_travel_m")
+                    .unwrap_or(f64::INFINITY),
                 tool_gravity,
             })
         }

@@ -94,6 +94,16 @@ pub struct RuntimeConfig {
     /// A free wrist reading this far from the tared weight is not taken
     /// into the bias, N (something the skin does not see is pushing).
     pub wrist_tare_outlier_n: f64,
+    /// Free wrist readings that stay off the bias by more than
+    /// `wrist_tare_outlier_n`, steady (within a quarter of it) for this
+    /// long while the hand moves `wrist_tare_relock_travel_m`, are the
+    /// bias: it is re-seated there, s (a bias that crept while an edge no
+    /// cell covers pushed would else stay locked out for the rest of the
+    /// run).
+    pub wrist_tare_relock_s: f64,
+    /// How far the hand must move over those `wrist_tare_relock_s`, m (a
+    /// hand held against something does not move).
+    pub wrist_tare_relock_travel_m: f64,
     /// The hand below the wrist sensor: the weight a free wrist reads. The
     /// default is the simulated hand (`[hands] mass_kg` 0.8 of
     /// `configs/sim.toml`, whose wrist reads its weight as a force at the
@@ -157,6 +167,8 @@ impl Default for RuntimeConfig {
             skin_free_distance_m: 0.015,
             wrist_tare: true,
             wrist_tare_outlier_n: 2.0,
+            wrist_tare_relock_s: 3.0,
+            wrist_tare_relock_travel_m: 0.05,
             tool_gravity: ToolGravity {
                 centre_of_mass_m: [0.0; 3],
                 ..ToolGravity::default()
@@ -277,6 +289,20 @@ impl RuntimeConfig {
                 0.0,
                 false,
                 100.0,
+            ),
+            (
+                "wrist_tare_relock_s",
+                self.wrist_tare_relock_s,
+                0.0,
+                false,
+                3600.0,
+            ),
+            (
+                "wrist_tare_relock_travel_m",
+                self.wrist_tare_relock_travel_m,
+                0.0,
+                true,
+                10.0,
             ),
             (
                 "same_object_radius_m",

@@ -20,7 +20,14 @@
 //!   modelled weight, so that every consumer of the wrist wrench keeps the
 //!   meaning it had. A free reading more than `outlier_n` off the
 //!   corrected weight is not taken (an obstacle the skin does not see, a
-//!   hard acceleration).
+//!   hard acceleration). But free readings that stay off it, steady
+//!   within a quarter of `outlier_n`, for `relock_s` while the hand moves
+//!   `relock_travel_m` are the bias itself: it crept while an edge no cell
+//!   covers pushed the hand (seen: 2.7 N, after which the wrist read a
+//!   steady 3.7 N against every sweep for the rest of the run). The bias
+//!   is re-seated at their mean. A hand pressed on something does not
+//!   move on steadily, and one dragging it feels the drag change as it
+//!   turns and stops.
 //!
 //! Each estimate is the running mean of its first free readings until it
 //! has `tau_s` worth of them, then a first-order filter with time
@@ -38,6 +45,11 @@ use super::RuntimeConfig;
 pub struct WristTare {
     /// A free reading this far from the corrected weight is skipped, N.
     pub outlier_n: f64,
+    /// Skipped free readings steady for this long (s) while the hand
+    /// moves `relock_travel_m` (m) re-seat the bias.
+    pub relock_s: f64,
+    /// See `relock_s`, m.
+    pub relock_travel_m: f64,
     /// The hand below the sensor: the weight a free wrist reads.
     pub tool_gravity: ToolGravity,
 }
@@ -70,6 +82,8 @@ impl BaselineSettings {
             free_distance_m: runtime.skin_free_distance_m,
             wrist_tare: runtime.wrist_tare.then(|| WristTare {
                 outlier_n: runtime.wrist_tare_outlier_n,
+                relock_s: runtime.wrist_tare_relock_s,
+                relock_travel_m: runtime.wrist_tare_relock_travel_m,
                 tool_gravity: runtime.tool_gravity.clone(),
             }),
         }
@@ -95,6 +109,16 @@ impl Follower {
     }
 }
 
+/// Free wrist readings the outlier bound skipped, while they stay steady:
+/// their mean, how long (s) and where the hand was at the first.
+#[derive(Clone, Copy, Debug)]
+struct Lockout {
+    mean: Wrench,
+    readings: u32,
+    free_s: f64,
+    from_m: nalgebra::Vector3<f64>,
+}
+
 /// The baselines of both hands: skin cells and wrist.
 #[derive(Clone, Debug)]
 pub struct SensorBaseline {
@@ -103,6 +127,7 @@ pub struct SensorBaseline {
     cells: PerHand<Vec<Follower>>,
     wrist_bias: PerHand<Wrench>,
     wrist: PerHand<Follower>,
+    lockout: PerHand<Option<Lockout>>,
 }
 
 impl SensorBaseline {
@@ -116,6 +141,7 @@ impl SensorBaseline {
             cells: PerHand::new(none(), none()),
             wrist_bias: PerHand::new(Wrench::zero(), Wrench::zero()),
             wrist: PerHand::new(Follower::default(), Follower::default()),
+            lockout: PerHand::new(None, None),
         }
     }
 
@@ -141,7 +167,7 @@ impl SensorBaseline {
                 .cells
                 .iter()
                 .all(|c| !c.valid || is_free(c, free_distance_m));
-            self.correct_wrist(hand, &mut out.hands[hand], hand_is_free, alpha);
+            self.correct_wrist(hand, &mut out.hands[hand], hand_is_free, alpha, dt_s);
             for (k, cell) in out.hands[hand].skin.cells.iter_mut().enumerate() {
                 if k >= CELLS_PER_HAND || !cell.valid {
                     continue;
@@ -160,7 +186,14 @@ impl SensorBaseline {
         }
     }
 
-    fn correct_wrist(&mut self, hand: Hand, obs: &mut HandObservation, free: bool, alpha: f64) {
+    fn correct_wrist(
+        &mut self,
+        hand: Hand,
+        obs: &mut HandObservation,
+        free: bool,
+        alpha: f64,
+        dt_s: f64,
+    ) {
         let Some(tare) = &self.settings.wrist_tare else {
             return;
         };
@@ -172,9 +205,35 @@ impl SensorBaseline {
         let bias = &mut self.wrist_bias[hand];
         let follower = &mut self.wrist[hand];
         let plausible = !follower.started() || (offset.force - bias.force).norm() <= tare.outlier_n;
+        let lockout = &mut self.lockout[hand];
         if free && plausible {
             let gain = follower.gain(alpha);
             *bias += (offset - *bias) * gain;
+            *lockout = None;
+        } else if free {
+            let here = obs.pose.position_m;
+            let steady = lockout
+                .is_some_and(|l| (offset.force - l.mean.force).norm() <= tare.outlier_n / 4.0);
+            let l = match lockout {
+                Some(l) if steady => {
+                    l.readings += 1;
+                    l.mean += (offset - l.mean) * (1.0 / f64::from(l.readings));
+                    l.free_s += dt_s;
+                    l
+                }
+                _ => lockout.insert(Lockout {
+                    mean: offset,
+                    readings: 1,
+                    free_s: 0.0,
+                    from_m: here,
+                }),
+            };
+            if l.free_s >= tare.relock_s && (here - l.from_m).norm() >= tare.relock_travel_m {
+                *bias = l.mean;
+                *lockout = None;
+            }
+        } else {
+            *lockout = None;
         }
         obs.wrist_wrench -= *bias;
     }
@@ -197,6 +256,8 @@ mod tests {
             free_distance_m: 0.015,
             wrist_tare: Some(WristTare {
                 outlier_n: 2.0,
+                relock_s: 3.0,
+                relock_travel_m: 0.05,
                 tool_gravity: ToolGravity::default(),
             }),
         }
@@ -303,6 +364,57 @@ mod tests {
             b.correct(&free_frame(blocked, 0.0), 0.01, &mut out);
         }
         assert!(b.wrist_bias(Hand::Left).force.norm() < 1e-12);
+    }
+
+    /// `frames` free frames 10 ms apart with the wrist's bias `bias`, the
+    /// hands moving `speed_m_per_s` along x from x = 0.3 m; the frame
+    /// `jitter` is added to the bias every other frame.
+    fn sweep_free(
+        b: &mut SensorBaseline,
+        bias: Wrench,
+        jitter: Wrench,
+        speed_m_per_s: f64,
+        frames: usize,
+    ) {
+        let mut out = Observation::default();
+        for k in 0..frames {
+            let extra = if k % 2 == 0 { jitter } else { Wrench::zero() };
+            let mut obs = free_frame(bias + extra, 0.0);
+            for hand in Hand::BOTH {
+                obs.hands[hand].pose.position_m.x = 0.3 + speed_m_per_s * 0.01 * k as f64;
+            }
+            b.correct(&obs, 0.01, &mut out);
+        }
+    }
+
+    #[test]
+    fn a_bias_off_by_more_than_the_outlier_bound_is_re_seated_once_it_stays_steady_on_the_move() {
+        let mut b = SensorBaseline::new(settings());
+        sweep_free(&mut b, Wrench::zero(), Wrench::zero(), 0.0, 1);
+        // The sensor now reads 2.7 N more (the bias crept while something
+        // no cell saw pushed the hand, and the push has let go).
+        let stuck = Wrench::new(Vector3::new(-2.4, 1.3, 0.0), Vector3::zeros());
+        // Held still for 10 s: the hand may be pressed on something.
+        sweep_free(&mut b, stuck, Wrench::zero(), 0.0, 1000);
+        assert!(b.wrist_bias(Hand::Left).force.norm() < 1e-12);
+        // Moving 5 cm/s, unsteady (0.6 N every other frame): not the bias.
+        let jitter = Wrench::new(Vector3::new(0.6, 0.0, 0.0), Vector3::zeros());
+        sweep_free(&mut b, stuck, jitter, 0.05, 1000);
+        assert!(b.wrist_bias(Hand::Left).force.norm() < 1e-12);
+        // Steady for 2.9 s while moving 14.5 cm: not yet.
+        sweep_free(&mut b, stuck, Wrench::zero(), 0.05, 290);
+        assert!(b.wrist_bias(Hand::Left).force.norm() < 1e-12);
+        // Steady for 3 s while moving 5 cm: re-seated at the mean.
+        let mut b = SensorBaseline::new(settings());
+        sweep_free(&mut b, Wrench::zero(), Wrench::zero(), 0.0, 1);
+        sweep_free(&mut b, stuck, Wrench::zero(), 1.0 / 60.0, 302);
+        let seated = b.wrist_bias(Hand::Left).force;
+        assert!((seated - stuck.force).norm() < 1e-12, "{seated:?}");
+        let mut out = Observation::default();
+        b.correct(&free_frame(stuck, 0.0), 0.01, &mut out);
+        let q = out.hands.left.pose.orientation;
+        let rest = out.hands.left.wrist_wrench - ToolGravity::default().wrench_in_sensor(&q);
+        assert!(rest.force.norm() < 1e-12, "{rest:?}");
     }
 
     #[test]
