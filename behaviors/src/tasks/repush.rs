@@ -135,8 +135,10 @@ impl StatefulAction for Repush {
             return Ok(NodeStatus::Failure);
         }
         // Round the centre of the side the last push felt.
-        let centre = c.last_side_centre_m(CENTRE_POINTS, &planning.push);
-        let (true, Some(centre)) = (c.repush.is_some(), centre) else {
+        let centre = c
+            .last_side_centre_m(CENTRE_POINTS, &planning.push)
+            .filter(|_| c.repush.is_some());
+        let Some(centre) = centre else {
             w.note(format!(
                 "re-push of contact {id}: no re-push planner, no push yet or no centre"
             ));
