@@ -285,6 +285,14 @@ impl RepushPlanner {
         let in_box = |area: Option<[[f64; 2]; 2]>, p: &Point3<f64>| {
             area.is_none_or(|[lo, hi]| p.x >= lo[0] && p.x <= hi[0] && p.y >= lo[1] && p.y <= hi[1])
         };
+        // The regions the hand's box does not already overlap where it
+        // stands: all the back-off must keep clear of (`path_clear`).
+        let at_start = Isometry3::from_parts(Translation3::from(hand_m.coords), self.rotation);
+        let outside: Vec<CollisionRegion> = regions
+            .iter()
+            .filter(|r| !self.hand.intersects(&at_start, r))
+            .copied()
+            .collect();
         let mut why = SideRejections::default();
         let mut tried: Vec<f64> = Vec::new();
         for turn in candidates {
@@ -324,7 +332,7 @@ impl RepushPlanner {
                     return None;
                 }
                 inside_once = true;
-                let free = self.path_clear(&all, regions);
+                let free = self.path_clear(&all, regions, &outside);
                 free.then_some(Side {
                     side_rad: side,
                     path,
@@ -345,20 +353,19 @@ impl RepushPlanner {
     /// the back-off) touching none of `regions`. A region the hand already
     /// overlaps where it stands (a marked neighbour's margin, beside the
     /// object it pushes) does not block the back-off, the way out of it:
-    /// from the back-off's end on, the path must be clear of every region.
-    fn path_clear(&self, path: &[Point3<f64>], regions: &[CollisionRegion]) -> bool {
-        let (Some(start), Some(rest)) = (path.first(), path.get(1..)) else {
-            return true;
-        };
-        let at_start = Isometry3::from_parts(Translation3::from(start.coords), self.rotation);
-        let outside: Vec<CollisionRegion> = regions
-            .iter()
-            .filter(|r| !self.hand.intersects(&at_start, r))
-            .copied()
-            .collect();
+    /// the back-off keeps clear of `outside` (the regions it does not
+    /// overlap there), and from the back-off's end on the path must be
+    /// clear of every region.
+    fn path_clear(
+        &self,
+        path: &[Point3<f64>],
+        regions: &[CollisionRegion],
+        outside: &[CollisionRegion],
+    ) -> bool {
         let first_leg = &path[..path.len().min(2)];
+        let rest = path.get(1..).unwrap_or_default();
         self.hand
-            .first_path_collision(&self.rotation, first_leg, &outside)
+            .first_path_collision(&self.rotation, first_leg, outside)
             .is_none()
             && self
                 .hand

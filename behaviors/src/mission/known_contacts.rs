@@ -51,10 +51,7 @@ impl MissionWorld {
         centre: Option<&Point3<f64>>,
         margin_m: f64,
     ) -> Vec<CollisionRegion> {
-        let own = self
-            .contact(id)
-            .map(|c| c.marks.clone())
-            .unwrap_or_default();
+        let own = self.contact(id).map_or(&[][..], |c| c.marks.as_slice());
         let radius = self.spec.runtime.same_object_radius_m;
         let negative = self.spec.class_names.get(NEGATIVE_OBJECT);
         let is_negative = |o: ObjectId| {

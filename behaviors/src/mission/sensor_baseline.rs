@@ -114,7 +114,7 @@ impl Follower {
 #[derive(Clone, Copy, Debug)]
 struct Lockout {
     mean: Wrench,
-    readings: u32,
+    readings: Follower,
     free_s: f64,
     from_m: nalgebra::Vector3<f64>,
 }
@@ -216,17 +216,21 @@ impl SensorBaseline {
                 .is_some_and(|l| (offset.force - l.mean.force).norm() <= tare.outlier_n / 4.0);
             let l = match lockout {
                 Some(l) if steady => {
-                    l.readings += 1;
-                    l.mean += (offset - l.mean) * (1.0 / f64::from(l.readings));
+                    // The plain running mean (no filter: alpha 0).
+                    l.mean += (offset - l.mean) * l.readings.gain(0.0);
                     l.free_s += dt_s;
                     l
                 }
-                _ => lockout.insert(Lockout {
-                    mean: offset,
-                    readings: 1,
-                    free_s: 0.0,
-                    from_m: here,
-                }),
+                _ => {
+                    let mut readings = Follower::default();
+                    readings.gain(0.0);
+                    lockout.insert(Lockout {
+                        mean: offset,
+                        readings,
+                        free_s: 0.0,
+                        from_m: here,
+                    })
+                }
             };
             if l.free_s >= tare.relock_s && (here - l.from_m).norm() >= tare.relock_travel_m {
                 *bias = l.mean;

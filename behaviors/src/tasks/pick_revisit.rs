@@ -73,16 +73,14 @@ impl SyncAction for PickRevisit {
         let Some((p, id)) = best else {
             return Ok(false);
         };
-        let again = match w.contact_mut(id) {
-            Some(c) => {
-                c.revisits += 1;
-                if c.revisits > 1 {
-                    " again, its verification unsure"
-                } else {
-                    ""
-                }
-            }
-            None => "",
+        let revisits = w.contact_mut(id).map_or(0, |c| {
+            c.revisits += 1;
+            c.revisits
+        });
+        let again = if revisits > 1 {
+            " again, its verification unsure"
+        } else {
+            ""
         };
         w.note(format!(
             "search over without the target: revisiting contact {id}{again} (target probability \
