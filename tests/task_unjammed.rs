@@ -1,7 +1,8 @@
 //! Two ways a campaign mission used to spend its time limit doing nothing,
 //! each now a mission file beside this test (its scene and seed from the
-//! campaign): both hands rising side by side pressed on each other's bare
-//! edges, neither path up ending (`hands_jammed`); and a hand that read
+//! campaign): both hands rising side by side toward a height past their
+//! set-point limit, neither path up ending (`hands_jammed`, with the reach
+//! boxes of then, 0.55 m); and a hand that read
 //! blocked by nothing after its wrist baseline followed a slow push, and
 //! backed off to the workspace's edge (`baseline_pushed`). Both missions
 //! now end their search.

@@ -22,6 +22,11 @@
     undecided (IsUndecided, at most runtime.max_verification_attempts
     verifications): not marked, so a sweep that meets it again takes it
     up.
+  - Handsight's extension to the paper's flow (the Verify subtree): a
+    verification that found no feasible grasp (its neighbours leave no
+    room for a hand) has one hand push the candidate to where a grasp fits
+    (Singulate, at most runtime.max_singulations per contact), then
+    verifies it again.
   - A sweep that meets a known object again (recognised by its estimated
     centre) does not push it again: a decided one is marked where it
     stands and lifted over; an undecided one is taken up (ExploreLane).
@@ -46,7 +51,7 @@
           <IfThenElse name="revisit_or_end">
             <PickRevisit name="likeliest_target_left" contact="{candidate}"/>
             <Sequence name="verify_grasp_lift_revisited">
-              <VerifyBimanual name="bimanual_verification_again" contact="{candidate}"/>
+              <SubTree ID="Verify" name="bimanual_verification_again" contact="{candidate}" verification_threshold="{verification_threshold}"/>
               <AllocateGraspForce name="force_allocation_revisited" contact="{candidate}" grip_force_left_n="{grip_force_left_n}" grip_force_right_n="{grip_force_right_n}"/>
               <GraspLiftHold name="grasp_lift_10cm_hold_2s_revisited" contact="{candidate}"/>
               <EndMission name="end_retrieved_on_revisit" outcome="retrieved"/>
@@ -62,7 +67,7 @@
           </Parallel>
           <Fallback name="retrieve_or_reject">
             <Sequence name="verify_grasp_lift">
-              <VerifyBimanual name="bimanual_verification" contact="{candidate}"/>
+              <SubTree ID="Verify" name="bimanual_verification" contact="{candidate}" verification_threshold="{verification_threshold}"/>
               <AllocateGraspForce name="force_allocation" contact="{candidate}" grip_force_left_n="{grip_force_left_n}" grip_force_right_n="{grip_force_right_n}"/>
               <GraspLiftHold name="grasp_lift_10cm_hold_2s" contact="{candidate}"/>
               <EndMission name="end_retrieved" outcome="retrieved"/>
@@ -79,6 +84,15 @@
     </RetryUntilSuccessful>
   </BehaviorTree>
 
+  <BehaviorTree ID="Verify">
+    <Fallback name="verify_or_singulate">
+      <VerifyBimanual name="verify" contact="{contact}"/>
+      <Sequence name="singulate_then_verify">
+        <Singulate name="push_clear_of_neighbours" contact="{contact}"/>
+        <VerifyBimanual name="verify_after_singulation" contact="{contact}"/>
+      </Sequence>
+    </Fallback>
+  </BehaviorTree>
   <BehaviorTree ID="ArmSearch">
     <RetryUntilSuccessful name="next_contact" num_attempts="-1">
       <Sequence name="contact">
@@ -155,6 +169,9 @@
     </Action>
     <Condition ID="SearchComplete">
     </Condition>
+    <Action ID="Singulate">
+      <input_port name="contact" type="int">the contact (object candidate) id</input_port>
+    </Action>
     <Action ID="VerifyBimanual">
       <input_port name="contact" type="int">the contact (object candidate) id</input_port>
       <input_port name="threshold" type="double" default="{verification_threshold}">object confidence verification needs to name the target, in [0, 1]</input_port>

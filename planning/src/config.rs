@@ -190,6 +190,12 @@ pub struct PushConfig {
     /// only from its own arm's side (in 200 learned missions, re-pushes
     /// of half the contacts were refused, mostly at the split).
     pub repush_reach_m: f64,
+    /// How far a singulating push goes, m (not in the paper: the push
+    /// that moves an object hemmed in by its neighbours to where a
+    /// bimanual grasp fits, [`crate::plan_singulation`]). Longer than the
+    /// classification push: a hand needs about 7 cm beside an object (its
+    /// 4 cm thickness and the grasp's shortest 3 cm approach).
+    pub singulation_push_m: f64,
 }
 
 impl Default for PushConfig {
@@ -206,6 +212,7 @@ impl Default for PushConfig {
             arc_step_rad: 0.1,
             assumed_object_radius_m: 0.04,
             repush_reach_m: 0.08,
+            singulation_push_m: 0.08,
         }
     }
 }
@@ -502,6 +509,12 @@ impl PushConfig {
             self.repush_reach_m,
             (0.0..=0.3).contains(&self.repush_reach_m),
             "[0, 0.3] m",
+        )?;
+        check(
+            "push.singulation_push_m",
+            self.singulation_push_m,
+            self.singulation_push_m > 0.0 && self.singulation_push_m <= 0.3,
+            "(0, 0.3] m",
         )
     }
 }

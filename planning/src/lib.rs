@@ -25,6 +25,7 @@ mod reachability;
 mod repush;
 mod search;
 mod search_path;
+mod singulate;
 mod svg;
 mod tactile_frame;
 mod voxel_map;
@@ -51,6 +52,10 @@ pub use repush::{
     SideRejections,
 };
 pub use search::{ArmSearch, BimanualSearch, BimanualStatus, SearchStatus};
+pub use singulate::{
+    plan_singulation, SingulationOutcome, SingulationPlan, SingulationRejections, SingulationScene,
+    SINGULATION_SIDES, SINGULATION_STANDOFF_M,
+};
 pub use tactile_frame::{HandSweep, ProximityRay, TactileFrame};
 pub use voxel_map::{IntegrationStats, VoxelMap, VoxelState};
 pub use zigzag::{lane_layout, plan_zigzag, LaneLayout, PathPoint, ZigzagPlan};

@@ -1,6 +1,10 @@
 //! Bimanual grasp synthesis on boxes, cylinders and a bowl.
 
+mod common;
+
 use std::f64::consts::PI;
+
+use common::cylinder_cloud;
 
 use handsight_planning::{
     synthesize_bimanual_grasp, BimanualGrasp, CollisionRegion, GraspSynthesis, PlanningConfig,
@@ -29,21 +33,6 @@ fn box_cloud(centre: [f64; 2], half: [f64; 2], height: f64, yaw: f64) -> Vec<Poi
                     z,
                 ));
             }
-        }
-    }
-    pts
-}
-
-fn cylinder_cloud(centre: [f64; 2], r: f64, height: f64) -> Vec<Point3<f64>> {
-    let mut pts = Vec::new();
-    for i in 0..36 {
-        let a = i as f64 * PI / 18.0;
-        for k in 0..=5 {
-            pts.push(Point3::new(
-                centre[0] + r * a.cos(),
-                centre[1] + r * a.sin(),
-                height * k as f64 / 5.0,
-            ));
         }
     }
     pts

@@ -160,6 +160,12 @@ pub struct ContactState {
     /// the table up): obstacles to its grasps from then on, which the map
     /// did not hold (nothing marked them).
     pub approach_obstacles: Vec<CollisionRegion>,
+    /// Whether its last verification found no feasible grasp (its
+    /// neighbours leave no room for a hand): a singulating push may then
+    /// move it to where one fits (`Singulate`).
+    pub grasp_infeasible: bool,
+    /// How many singulating pushes it has had.
+    pub singulations: u32,
     /// The load the wrists carried when it was lifted and weighed outside
     /// what the target weighs, N ([`crate::skills::LoadWindow`]): it is not
     /// the target, whatever the classifier said.
@@ -197,6 +203,8 @@ impl ContactState {
             revisits: 0,
             taken_up: 0,
             approach_obstacles: Vec::new(),
+            grasp_infeasible: false,
+            singulations: 0,
             weighed_out_n: None,
         }
     }

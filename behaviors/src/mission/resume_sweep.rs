@@ -15,10 +15,16 @@ impl MissionWorld {
     /// The hand-centre height for moves over the workspace (world, m): the
     /// table plus `transit_height_m`, or higher where a marked object's
     /// region reaches above the hand's underside there (a cracker box
-    /// stands 21 cm), so that rising straight up and crossing clear it.
+    /// stands 21 cm), so that rising straight up and crossing clear it;
+    /// never above what both arms reach (`planning.grasp`'s reach boxes:
+    /// seen, a mark grown to 0.38 m sent the hands toward 0.52 m, over the
+    /// simulated arms' 0.50 m, and each waypoint there waited out its
+    /// 3 s stall, 110 s in all).
     pub fn transit_z_m(&self) -> f64 {
         let half_z = self.spec.planning.hand.half_extents_m[2];
         let clearance = self.spec.planning.zigzag.lift_clearance_m + self.map.collision_margin_m();
+        let g = &self.spec.planning.grasp;
+        let reach = g.left_reach_max_m[2].min(g.right_reach_max_m[2]);
         self.map
             .collision_regions()
             .iter()
@@ -27,6 +33,7 @@ impl MissionWorld {
                 self.table_z_m() + self.spec.runtime.skills.transit_height_m,
                 f64::max,
             )
+            .min(reach)
     }
 
     /// Sets `hand`'s arm sweeping again, re-planned from here (see the

@@ -559,6 +559,9 @@ fn activity(w: &MissionWorld) -> String {
                     super::world::ArmTaskKind::Reposition { .. } => {
                         format!("going round contact {}", t.contact)
                     }
+                    super::world::ArmTaskKind::Clear { .. } => {
+                        format!("clearing the way at contact {}", t.contact)
+                    }
                 },
             };
             format!("{} hand {doing}", h.name())

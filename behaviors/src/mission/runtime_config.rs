@@ -124,6 +124,11 @@ pub struct RuntimeConfig {
     /// around it straight away, at most this many times per verification;
     /// past that the verification fails as before.
     pub max_grasp_replans: u32,
+    /// A candidate whose verification found no feasible grasp (its
+    /// neighbours leave no room for a hand) is pushed by one hand to where
+    /// one fits and verified again (`Singulate`), at most this many times
+    /// per contact (0: never, the paper's flow).
+    pub max_singulations: u32,
     /// Once the search is over without the target, this many revisits of
     /// the contacts whose evidence gave the target the most probability
     /// (each verified with both hands; one whose verification named the
@@ -176,6 +181,7 @@ impl Default for RuntimeConfig {
             same_object_radius_m: 0.07,
             max_verification_attempts: 2,
             max_grasp_replans: 2,
+            max_singulations: 1,
             max_revisits: 2,
             min_revisit_probability: 0.01,
             other_hand_margin_m: 0.02,
@@ -346,6 +352,7 @@ impl RuntimeConfig {
                 10,
             ),
             ("max_grasp_replans", self.max_grasp_replans, 0, 10),
+            ("max_singulations", self.max_singulations, 0, 10),
             ("max_revisits", self.max_revisits, 0, 20),
             ("max_contacts", self.max_contacts, 1, 100_000),
         ];

@@ -218,6 +218,7 @@ fn step_arm<R>(
                     direction,
                     elapsed_s,
                     timeout_s,
+                    push_distance_m,
                 } => {
                     *elapsed_s += dt_s;
                     // Pressed hard on any leg, the first (straight up,
@@ -249,11 +250,34 @@ fn step_arm<R>(
                         return Ok(STOP);
                     }
                     if path.is_done() {
-                        let push = PushSkill::new(hand, *direction, &w.spec.control.push, &skills)?;
+                        let mut config = w.spec.control.push.clone();
+                        if let Some(d) = push_distance_m {
+                            config.push_distance_m = *d;
+                        }
+                        let push = PushSkill::new(hand, *direction, &config, &skills)?;
                         task.kind = ArmTaskKind::Push(Box::new(push));
                     } else if *elapsed_s > *timeout_s {
                         task.outcome = Some(Err(format!(
                             "re-push repositioning not finished after {timeout_s:.1} s"
+                        )));
+                        return Ok(STOP);
+                    }
+                    Ok(HandCommand::Twist(twist))
+                }
+                ArmTaskKind::Clear {
+                    path,
+                    elapsed_s,
+                    timeout_s,
+                } => {
+                    *elapsed_s += dt_s;
+                    let twist = path.step(&w.observation.hands[hand].pose, &skills);
+                    if path.is_done() {
+                        task.outcome = Some(Ok(()));
+                        return Ok(STOP);
+                    }
+                    if *elapsed_s > *timeout_s {
+                        task.outcome = Some(Err(format!(
+                            "clearing the way not finished after {timeout_s:.1} s"
                         )));
                         return Ok(STOP);
                     }

@@ -32,6 +32,21 @@ pub enum ArmTaskKind {
         elapsed_s: f64,
         /// Time allowed, s.
         timeout_s: f64,
+        /// How far the push goes, m, when not the classification push's
+        /// `control.push.push_distance_m` (a singulating push's
+        /// `planning.push.singulation_push_m`).
+        push_distance_m: Option<f64>,
+    },
+    /// Moving out of the other hand's way along `path` (e.g. up to transit
+    /// height while it singulates), then holding there; the outcome is
+    /// `Ok` once there.
+    Clear {
+        /// The way.
+        path: PathFollower,
+        /// Time spent so far, s.
+        elapsed_s: f64,
+        /// Time allowed, s.
+        timeout_s: f64,
     },
 }
 

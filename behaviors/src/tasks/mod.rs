@@ -16,6 +16,7 @@ mod mark_non_target;
 mod pick_revisit;
 mod push_classify;
 mod repush;
+mod singulate;
 mod task_context;
 mod verify_bimanual;
 mod watch_search;
@@ -31,6 +32,7 @@ pub use mark_non_target::MarkNonTarget;
 pub use pick_revisit::PickRevisit;
 pub use push_classify::PushClassify;
 pub use repush::Repush;
+pub use singulate::Singulate;
 pub use task_context::mission_handle;
 pub use verify_bimanual::VerifyBimanual;
 pub use watch_search::{SearchComplete, WatchSearch};
@@ -38,7 +40,7 @@ pub use watch_search::{SearchComplete, WatchSearch};
 use crate::tree::Registry;
 
 /// The registration IDs of the task nodes.
-pub const TASK_NODE_IDS: [&str; 14] = [
+pub const TASK_NODE_IDS: [&str; 15] = [
     "AllocateGraspForce",
     "EndMission",
     "ExploreLane",
@@ -51,6 +53,7 @@ pub const TASK_NODE_IDS: [&str; 14] = [
     "PushClassify",
     "Repush",
     "SearchComplete",
+    "Singulate",
     "VerifyBimanual",
     "WatchSearch",
 ];
@@ -116,6 +119,19 @@ pub fn register_task_nodes(registry: &mut Registry) {
         repush::ports(),
         "Go round the estimated object centre to a new side and push again, classified"
     );
+    registry
+        .register_stateful_action(
+            "Singulate",
+            singulate::ports(),
+            "Push a candidate no bimanual grasp fits beside its neighbours to where one does, classified",
+            |ctx| {
+                Ok(Singulate {
+                    handle: mission_handle(ctx),
+                    hand: None,
+                })
+            },
+        )
+        .expect("Singulate is registered once");
     condition!(
         IsConfident,
         "IsConfident",

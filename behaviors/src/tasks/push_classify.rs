@@ -54,7 +54,7 @@ pub fn ports() -> Vec<PortSpec> {
 /// Where a pushed object's centre may go: the map's table-plane box, less
 /// `inset_m` on every side (the object's assumed radius: it stays on the
 /// searched table).
-fn object_area_xy_m(map_xy_m: [[f64; 2]; 2], inset_m: f64) -> [[f64; 2]; 2] {
+pub(super) fn object_area_xy_m(map_xy_m: [[f64; 2]; 2], inset_m: f64) -> [[f64; 2]; 2] {
     let [lo, hi] = map_xy_m;
     [
         [lo[0] + inset_m, lo[1] + inset_m],

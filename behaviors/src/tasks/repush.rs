@@ -46,17 +46,28 @@ pub(super) fn going_round_limits(
         .map
         .arm_region(arm_of(hand))
         .grown_xy_m(w.spec.planning.push.repush_reach_m, workspace);
-    let half = w.spec.planning.hand.half_extents_m;
-    let other = w.hand_point(hand.other());
-    let column = CollisionRegion::column(
-        &other,
-        half[0].hypot(half[1]) + OTHER_HAND_CLEARANCE_M,
-        w.table_z_m(),
-        other.z + half[2] + 1.0,
-    );
     let mut obstacles = w.obstacles_to(id, Some(centre), w.map.collision_margin_m());
-    obstacles.push(column);
+    obstacles.push(other_hand_column(w, hand));
     (area, obstacles)
+}
+
+/// The column round the hand other than `hand` that `hand` keeps out of:
+/// its footprint turned any way about z, plus [`OTHER_HAND_CLEARANCE_M`],
+/// from the table up past its arm.
+pub(super) fn other_hand_column(w: &MissionWorld, hand: Hand) -> CollisionRegion {
+    hand_column(w, &w.hand_point(hand.other()), w.table_z_m())
+}
+
+/// The column round a hand at `at`: its footprint turned any way about z,
+/// plus [`OTHER_HAND_CLEARANCE_M`], from `floor_z_m` up past its arm.
+pub(super) fn hand_column(w: &MissionWorld, at: &Point3<f64>, floor_z_m: f64) -> CollisionRegion {
+    let half = w.spec.planning.hand.half_extents_m;
+    CollisionRegion::column(
+        at,
+        half[0].hypot(half[1]) + OTHER_HAND_CLEARANCE_M,
+        floor_z_m,
+        at.z + half[2] + 1.0,
+    )
 }
 
 /// The arm task that moves the hand (now at `pose`, held at `orientation`)
@@ -81,6 +92,7 @@ pub(super) fn reposition_to(
         direction: plan.push.direction().into_inner(),
         elapsed_s: 0.0,
         timeout_s: skills.timeout_s(length / skills.transit_speed_m_per_s),
+        push_distance_m: None,
     }
 }
 

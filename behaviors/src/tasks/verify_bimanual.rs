@@ -25,7 +25,7 @@ pub const GRASP_CLOUD_POINTS: usize = 300;
 /// along the touching skin's normal (one hand saw one side; the object is
 /// taken as point-symmetric), so that the grasp's centre and axis come
 /// out right.
-fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
+pub(super) fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
     let k = c.points_m.len().min(GRASP_CLOUD_POINTS);
     let newest = &c.points_m[c.points_m.len() - k..];
     let Some(side) = c.last_side(GRASP_CLOUD_POINTS) else {
@@ -75,21 +75,27 @@ fn touched_region(points_m: &[Point3<f64>], table_z_m: f64, margin_m: f64) -> Co
     }
 }
 
+/// What contact `id`'s grasp keeps clear of: the map's marked objects,
+/// grown by `grasp.obstacle_margin_m` (0: the guarded approach re-plans on
+/// a touch, so it need not keep the sweeps' margin), less those of the
+/// candidate itself ([`MissionWorld::obstacles_to`]); and what hands
+/// touched on their way to its earlier grasps.
+pub(super) fn grasp_obstacles(w: &MissionWorld, c: &ContactState) -> Vec<CollisionRegion> {
+    let centre = w.contact_centre_m(c.id);
+    let margin = w.spec.planning.grasp.obstacle_margin_m;
+    let mut regions = w.obstacles_to(c.id, centre.as_ref(), margin);
+    regions.extend(c.approach_obstacles.iter().copied());
+    regions
+}
+
 /// Plans contact `id`'s grasp from the hands' poses now and starts the
-/// squeeze (RUNNING), or notes why there is no feasible grasp (FAILURE).
-/// Obstacles: the map's marked objects, grown by `grasp.obstacle_margin_m`
-/// (0: the guarded approach re-plans on a touch, so it need not keep the
-/// sweeps' margin), less those of the candidate itself
-/// ([`MissionWorld::obstacles_to`]); and what hands touched on their way
-/// to its earlier grasps.
+/// squeeze (RUNNING), or notes why there is no feasible grasp (FAILURE;
+/// [`ContactState::grasp_infeasible`]). Obstacles: [`grasp_obstacles`].
 fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStatus, NodeError> {
     let c = w
         .contact(id)
         .ok_or_else(|| NodeError::new(format!("VerifyBimanual: no contact {id}")))?;
-    let centre = w.contact_centre_m(id);
-    let margin = w.spec.planning.grasp.obstacle_margin_m;
-    let mut regions = w.obstacles_to(id, centre.as_ref(), margin);
-    regions.extend(c.approach_obstacles.iter().copied());
+    let regions = grasp_obstacles(w, c);
     let cloud = grasp_cloud(c, &w.spec.planning.push);
     let synthesis = synthesize_bimanual_grasp(&cloud, &regions, w.table_z_m(), &w.spec.planning)
         .map_err(|e| NodeError::new(format!("VerifyBimanual: {e}")))?;
@@ -101,6 +107,7 @@ fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStat
             let centre = grasp.centre_m;
             if let Some(c) = w.contact_mut(id) {
                 c.grasp_centres_m.push(centre);
+                c.grasp_infeasible = false;
             }
             w.grasps_started.push(GraspStart {
                 contact_id: id,
@@ -125,6 +132,9 @@ fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStat
                 "verification of contact {id}: no feasible grasp around {centre:?} ({why:?}); obstacles (centre, size): {}",
                 near.join(", ")
             ));
+            if let Some(c) = w.contact_mut(id) {
+                c.grasp_infeasible = true;
+            }
             return Ok(NodeStatus::Failure);
         }
     };

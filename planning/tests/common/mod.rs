@@ -130,14 +130,38 @@ pub fn run_for(
     (steps, last)
 }
 
+/// Points round a vertical cylinder of radius `r` on the table at
+/// `centre`, 36 round by 6 up to `height`.
+pub fn cylinder_cloud(centre: [f64; 2], r: f64, height: f64) -> Vec<Point3<f64>> {
+    let mut pts = Vec::new();
+    for i in 0..36 {
+        let a = i as f64 * std::f64::consts::PI / 18.0;
+        for k in 0..=5 {
+            pts.push(Point3::new(
+                centre[0] + r * a.cos(),
+                centre[1] + r * a.sin(),
+                height * k as f64 / 5.0,
+            ));
+        }
+    }
+    pts
+}
+
 /// The planner's default hand box half extents (x palm normal, y width, z up), m.
 pub const HAND: [f64; 3] = [0.02, 0.045, 0.08];
 
 /// Independent check (no parry): sampled every millimetre, the hand box
 /// never overlaps a region's box below the region's top.
 pub fn assert_clear_of(path: &[PathPoint], regions: &[CollisionRegion]) {
+    let points: Vec<Point3<f64>> = path.iter().map(|p| p.position_m).collect();
+    assert_points_clear_of(&points, regions);
+}
+
+/// [`assert_clear_of`] for a polyline of hand positions (world-aligned
+/// hand box).
+pub fn assert_points_clear_of(path: &[Point3<f64>], regions: &[CollisionRegion]) {
     for (i, w) in path.windows(2).enumerate() {
-        let (a, b) = (w[0].position_m, w[1].position_m);
+        let (a, b) = (w[0], w[1]);
         let n = ((b - a).norm() / 0.001).ceil().max(1.0) as usize;
         for k in 0..=n {
             let p = a + (b - a) * (k as f64 / n as f64);
