@@ -166,6 +166,12 @@ pub struct ContactState {
     pub grasp_infeasible: bool,
     /// How many singulating pushes it has had.
     pub singulations: u32,
+    /// Where its last singulating push is expected to have left it: the
+    /// grasp cloud it was planned from, moved with the push (the grasp the
+    /// planner found feasible there is planned from it), and
+    /// `point_additions` when the push ended; taken while nothing has
+    /// touched it since.
+    pub singulated_cloud: Option<(Vec<Point3<f64>>, u64)>,
     /// The load the wrists carried when it was lifted and weighed outside
     /// what the target weighs, N ([`crate::skills::LoadWindow`]): it is not
     /// the target, whatever the classifier said.
@@ -205,6 +211,7 @@ impl ContactState {
             approach_obstacles: Vec::new(),
             grasp_infeasible: false,
             singulations: 0,
+            singulated_cloud: None,
             weighed_out_n: None,
         }
     }
@@ -217,7 +224,7 @@ impl ContactState {
     pub fn last_side(&self, recent: usize) -> Option<FeltSide<'_>> {
         let last = self.pushes.last()?;
         let into = last.into_object()?;
-        if !self.felt.points_m.is_empty() && self.felt_at_addition == self.point_additions {
+        if self.felt_side_is_fresh() {
             let into = self
                 .felt
                 .normal
@@ -236,6 +243,20 @@ impl ContactState {
             points_m: &self.points_m[self.points_m.len() - k..],
             into,
         })
+    }
+
+    /// Whether the side the latest touching push felt is the contact as it
+    /// stands: nothing (a squeeze, a sweep meeting it again) has touched it
+    /// since.
+    pub fn felt_side_is_fresh(&self) -> bool {
+        !self.felt.points_m.is_empty() && self.felt_at_addition == self.point_additions
+    }
+
+    /// Whether a verification squeeze classified it and no push felt it
+    /// since: its newest points are then both hands' (both sides), to be
+    /// taken as they are, not as one side.
+    pub fn squeezed_since_last_push(&self) -> bool {
+        self.verification.is_some() && !self.felt_side_is_fresh()
     }
 
     /// [`estimate_object_centre`](handsight_planning::estimate_object_centre)
@@ -499,10 +520,20 @@ mod tests {
         assert_eq!(c.last_side(100).unwrap().points_m, &side[..]);
         // A squeeze or a sweep touches it: the newest points and the
         // push record's direction into the object.
+        assert!(c.felt_side_is_fresh() && !c.squeezed_since_last_push());
         c.add_points([Point3::new(0.3, 0.04, 0.05)]);
         let s = c.last_side(3).unwrap();
         assert_eq!(s.points_m.len(), 3);
         assert!((s.into.into_inner() - Vector3::x()).norm() < 1e-12);
+        assert!(!c.felt_side_is_fresh() && !c.squeezed_since_last_push());
+        // A squeeze classified it: both sides, until a push feels it again.
+        c.verification = Some(record(3, 0, 0, 0.6));
+        assert!(c.squeezed_since_last_push());
+        c.set_felt(PushTouch {
+            normal: Some(-Vector3::y()),
+            points_m: side.clone(),
+        });
+        assert!(!c.squeezed_since_last_push());
     }
 
     #[test]

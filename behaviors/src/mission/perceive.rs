@@ -66,8 +66,12 @@ pub fn without_other_hand(
     out
 }
 
-/// Whether world point `p` lies on `hand`: within its box (the planner's
-/// `half_extents_m`: x palm normal, y width, z up) grown by `margin_m`.
+/// Whether world point `p` lies on `hand` or the arm above it: within its
+/// box (the planner's `half_extents_m`: x palm normal, y width, z up)
+/// grown by `margin_m`, or anywhere over that box's footprint above it
+/// (the wrist and the arm: seen, two hands rising side by side at 0.3 m
+/// took each other's wrists for an object, whose contact then had its
+/// grasp planned 0.29 m over the table).
 pub fn on_hand(
     p: &Point3<f64>,
     hand: &HandObservation,
@@ -75,14 +79,15 @@ pub fn on_hand(
     margin_m: f64,
 ) -> bool {
     let local = hand.pose.to_isometry().inverse_transform_point(p);
-    // Robot hand frame: x along the fingers (the planner's z), y across the
-    // palm, z out of the palm (the planner's x).
+    // Robot hand frame: x along the fingers (the planner's z; the fingers
+    // point down, the arm is toward -x), y across the palm, z out of the
+    // palm (the planner's x).
     let half = [
         half_extents_m[2] + margin_m,
         half_extents_m[1] + margin_m,
         half_extents_m[0] + margin_m,
     ];
-    (0..3).all(|a| local[a].abs() <= half[a])
+    local[0] <= half[0] && (1..3).all(|a| local[a].abs() <= half[a])
 }
 
 /// Into the object `contacts` touch, from `hand`'s skin: the mean outward
@@ -167,15 +172,18 @@ mod tests {
             ..HandObservation::default()
         };
         let contacts = ContactSet {
-            cells: vec![1, 2, 3],
+            cells: vec![1, 2, 3, 4, 5, 6],
             points_m: vec![
                 Vector3::new(0.335, 0.02, 0.15), // on its palm side, within 2 cm
                 Vector3::new(0.3, 0.06, 0.03),   // by its fingertips, at its side
                 Vector3::new(0.38, 0.0, 0.1),    // 8 cm in front of the palm
+                Vector3::new(0.31, 0.03, 0.45),  // its arm, 27 cm over its top
+                Vector3::new(0.3, 0.0, -0.005),  // under its fingertips, past 2 cm
+                Vector3::new(0.36, 0.0, 0.4),    // over the table, in front of its arm
             ],
         };
         let kept = without_other_hand(contacts, &other, [0.02, 0.045, 0.08], 0.02);
-        assert_eq!(kept.cells, vec![3]);
+        assert_eq!(kept.cells, vec![3, 5, 6]);
     }
 
     #[test]

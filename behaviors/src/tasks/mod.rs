@@ -128,6 +128,7 @@ pub fn register_task_nodes(registry: &mut Registry) {
                 Ok(Singulate {
                     handle: mission_handle(ctx),
                     hand: None,
+                    moved_cloud: Vec::new(),
                 })
             },
         )

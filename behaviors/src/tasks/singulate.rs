@@ -32,7 +32,8 @@ const CLEARANCE_BELOW_M: f64 = 0.02;
 /// The hand whose arm reaches the side, the nearer first, rises where it
 /// stands, moves over the push's start at transit height, comes down
 /// beside the object and pushes; the push is classified like any other (more evidence for the
-/// verification that follows). The verification that found no grasp
+/// verification that follows, which plans from the cloud moved as the
+/// push was planned to move it, `ContactState::singulated_cloud`). The verification that found no grasp
 /// never moved the hands: the one after the push continues it
 /// (`ContactState::verification_attempts` is given back).
 ///
@@ -54,6 +55,8 @@ pub struct Singulate {
     pub handle: Option<MissionHandle>,
     /// The hand pushing, once planned.
     pub hand: Option<Hand>,
+    /// The contact's grasp cloud moved as the push is planned to move it.
+    pub moved_cloud: Vec<Point3<f64>>,
 }
 
 /// Its ports.
@@ -160,6 +163,8 @@ impl StatefulAction for Singulate {
         if let Some(c) = w.contact_mut(id) {
             c.singulations += 1;
         }
+        let shift = plan.centre_after_m - plan.centre_m;
+        self.moved_cloud = cloud.iter().map(|p| p + shift).collect();
         w.arms[hand] = ArmSlot::Task(ArmTask {
             contact: id,
             kind,
@@ -215,8 +220,10 @@ impl StatefulAction for Singulate {
             ));
         }
         if status == NodeStatus::Success {
+            let moved = std::mem::take(&mut self.moved_cloud);
             if let Some(c) = w.contact_mut(id) {
                 c.verification_attempts = c.verification_attempts.saturating_sub(1);
+                c.singulated_cloud = Some((moved, c.point_additions));
             }
         }
         Ok(status)

@@ -24,10 +24,25 @@ pub const GRASP_CLOUD_POINTS: usize = 300;
 /// stood at its end), mirrored through the centre estimated from them
 /// along the touching skin's normal (one hand saw one side; the object is
 /// taken as point-symmetric), so that the grasp's centre and axis come
-/// out right.
+/// out right. Right after a singulating push, the cloud the push was
+/// planned from, moved with it ([`ContactState::singulated_cloud`]: the
+/// hand pushing it feels its face, and its flank cells see the neighbours
+/// beside it, which took a can's felt side 5 cm their way). Once a
+/// verification squeeze has touched it since that push
+/// (both hands, both sides), its newest points as they are, the rule of
+/// [`ContactState::centre_estimate_m`] (mirrored, they put the grasp an
+/// assumed radius, 4 cm, off along the last push).
 pub(super) fn grasp_cloud(c: &ContactState, push: &PushConfig) -> Vec<Point3<f64>> {
+    if let Some((cloud, at)) = &c.singulated_cloud {
+        if *at == c.point_additions {
+            return cloud.clone();
+        }
+    }
     let k = c.points_m.len().min(GRASP_CLOUD_POINTS);
     let newest = &c.points_m[c.points_m.len() - k..];
+    if c.squeezed_since_last_push() {
+        return newest.to_vec();
+    }
     let Some(side) = c.last_side(GRASP_CLOUD_POINTS) else {
         return newest.to_vec();
     };
