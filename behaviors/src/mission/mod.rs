@@ -49,6 +49,6 @@ pub use safety::{check_limits, inside_workspace, Peaks};
 pub use sensor_baseline::{BaselineSettings, SensorBaseline, WristTare};
 pub use spec::{MissionSpec, SafetyLimits};
 pub use world::{
-    arm_of, ArmSlot, ArmTask, ArmTaskKind, BimanualKind, BimanualTask, MissionHandle, MissionWorld,
-    MISSION_HANDLE_KEY,
+    arm_of, hand_of, ArmSlot, ArmTask, ArmTaskKind, BimanualKind, BimanualTask, MissionHandle,
+    MissionWorld, MISSION_HANDLE_KEY,
 };

@@ -198,6 +198,14 @@ pub fn arm_of(hand: Hand) -> Arm {
     }
 }
 
+/// The hand of a planner's arm.
+pub fn hand_of(arm: Arm) -> Hand {
+    match arm {
+        Arm::Left => Hand::Left,
+        Arm::Right => Hand::Right,
+    }
+}
+
 impl MissionWorld {
     /// A contact by id.
     pub fn contact(&self, id: u32) -> Option<&ContactState> {

@@ -5,7 +5,7 @@ use handsight_planning::{plan_singulation, SingulationOutcome, SingulationScene}
 use handsight_robot::Hand;
 use nalgebra::{Isometry3, Point3, Translation3};
 
-use crate::mission::{arm_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
+use crate::mission::{arm_of, hand_of, ArmSlot, ArmTask, ArmTaskKind, MissionHandle};
 use crate::skills::PathFollower;
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
@@ -31,10 +31,11 @@ const CLEARANCE_BELOW_M: f64 = 0.02;
 /// rises straight up to transit height, out of the way, and holds there.
 /// The hand whose arm reaches the side, the nearer first, rises where it
 /// stands, moves over the push's start at transit height, comes down
-/// beside the object and pushes; the push is classified like any other (more evidence for the
-/// verification that follows, which plans from the cloud moved as the
-/// push was planned to move it, `ContactState::singulated_cloud`). The verification that found no grasp
-/// never moved the hands: the one after the push continues it
+/// beside the object and pushes. The push is classified like any other
+/// (more evidence for the verification that follows, which plans from the
+/// cloud moved as the push was planned to move it,
+/// `ContactState::singulated_cloud`). The verification that found no
+/// grasp never moved the hands: the one after the push continues it
 /// (`ContactState::verification_attempts` is given back).
 ///
 /// - SUCCESS: the push was made and classified.
@@ -79,6 +80,8 @@ impl StatefulAction for Singulate {
         let cloud = grasp_cloud(c, &w.spec.planning.push);
         let grasp_obstacles = grasp_obstacles(&w, c);
         let transit_z = w.transit_z_m();
+        // Left then right, as the planner takes them.
+        let index = |h: Hand| usize::from(h == Hand::Right);
         let hands_m = Hand::BOTH.map(|h| w.hand_point(h));
         // Where each hand goes out of the other's way: straight up to
         // transit height.
@@ -88,7 +91,7 @@ impl StatefulAction for Singulate {
         // hand risen out of the way (its column from just under it up).
         let half_z = w.spec.planning.hand.half_extents_m[2];
         let hand_obstacles = Hand::BOTH.map(|h| {
-            let other = risen[usize::from(h == Hand::Left)];
+            let other = risen[index(h.other())];
             let mut regions = grasp_obstacles.clone();
             regions.push(hand_column(
                 &w,
@@ -124,10 +127,7 @@ impl StatefulAction for Singulate {
                 return Ok(NodeStatus::Failure);
             }
         };
-        let hand = Hand::BOTH
-            .into_iter()
-            .find(|&h| arm_of(h) == plan.arm)
-            .unwrap_or(Hand::Left);
+        let hand = hand_of(plan.arm);
         let other = hand.other();
         if !matches!(w.arms[hand], ArmSlot::Idle) || !matches!(w.arms[other], ArmSlot::Idle) {
             return Ok(NodeStatus::Failure);
@@ -171,7 +171,7 @@ impl StatefulAction for Singulate {
             outcome: None,
         });
         let pose = w.observation.hands[other].pose;
-        let up = risen[usize::from(other == Hand::Right)];
+        let up = risen[index(other)];
         let path = PathFollower::new(
             vec![Isometry3::from_parts(
                 Translation3::from(up.coords),
