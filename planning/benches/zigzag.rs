@@ -1,14 +1,16 @@
 //! Planning speed: a zig-zag path over one arm's region past three
 //! collision regions (lift profile, gap passes, sampling and the parry
-//! check), the same without gap passes, and a bimanual grasp synthesis.
+//! check), the same without gap passes, a bimanual grasp synthesis, and a
+//! singulating push's planning for a can hemmed in by two boxes.
 //!
 //! `cargo bench -p handsight-planning --bench zigzag -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use handsight_planning::{
-    plan_zigzag, synthesize_bimanual_grasp, Arm, CollisionRegion, PlanningConfig, VoxelMap,
+    plan_singulation, plan_zigzag, synthesize_bimanual_grasp, Arm, CollisionRegion, PlanningConfig,
+    SingulationOutcome, SingulationScene, VoxelMap,
 };
-use nalgebra::Point3;
+use nalgebra::{Point3, UnitQuaternion};
 
 fn bench(c: &mut Criterion) {
     let cfg = PlanningConfig::default();
@@ -49,6 +51,43 @@ fn bench(c: &mut Criterion) {
         b.iter(|| {
             black_box(synthesize_bimanual_grasp(black_box(&cloud), &regions, 0.0, &cfg).unwrap())
         })
+    });
+    // The can of planning/tests/singulate.rs, 2.5 cm from two boxes on its
+    // +y side: every lateral grasp axis collides; 16 sides, each kept one
+    // checked with a grasp synthesis of the moved cloud.
+    let can: Vec<Point3<f64>> = cloud
+        .iter()
+        .map(|p| p + (Point3::new(-0.12, -0.18, 0.0) - Point3::origin()))
+        .collect();
+    let boxes = [
+        CollisionRegion {
+            min_m: Point3::new(0.47, -0.122, 0.0),
+            max_m: Point3::new(0.54, -0.04, 0.12),
+            object: None,
+        },
+        CollisionRegion {
+            min_m: Point3::new(0.38, -0.122, 0.0),
+            max_m: Point3::new(0.50, 0.08, 0.26),
+            object: None,
+        },
+    ];
+    let scene = SingulationScene {
+        cloud: &can,
+        grasp_obstacles: &boxes,
+        hand_obstacles: [&boxes, &boxes],
+        hands_m: [Point3::new(0.3, 0.25, 0.085), Point3::new(0.3, -0.3, 0.085)],
+        hand_rotations: [UnitQuaternion::identity(); 2],
+        table_z_m: 0.0,
+        transit_z_m: 0.3,
+        object_area_xy_m: [[0.04, -0.36], [0.58, 0.36]],
+        push_distance_m: cfg.push.singulation_push_m,
+    };
+    assert!(matches!(
+        plan_singulation(&scene, &cfg).unwrap(),
+        SingulationOutcome::Planned(_)
+    ));
+    c.bench_function("singulation_hemmed_can_16_sides", |b| {
+        b.iter(|| black_box(plan_singulation(black_box(&scene), &cfg).unwrap()))
     });
 }
 
