@@ -10,7 +10,13 @@ use handsight_behaviors::mission::MissionOutcome;
 fn a_can_hemmed_in_by_boxes_is_pushed_clear_and_retrieved() {
     let run = common::run_mission_seeded("hemmed_can", "task-hemmed-can", 12821277103587214202);
     let r = &run.report;
-    let about_the_can: Vec<&String> = r.notes.iter().filter(|n| n.contains("contact 6")).collect();
+    // (The squeeze's re-centring before the grasp moves the hands, not
+    // the can.)
+    let about_the_can: Vec<&String> = r
+        .notes
+        .iter()
+        .filter(|n| n.contains("contact 6") && !n.contains("re-centred the grasp"))
+        .collect();
     let at = |text: &str| {
         about_the_can
             .iter()

@@ -168,6 +168,20 @@ fn a_bad_tree_or_config_is_an_error_naming_it() {
     s.runtime.skills.sweep_speed_m_per_s = -1.0;
     let e = refused(s);
     assert!(e.contains("runtime.skills.sweep_speed_m_per_s"), "{e}");
+    let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
+    s.runtime.skills.recentre_offset_m = f64::NAN;
+    let e = refused(s);
+    assert!(
+        e.contains("runtime.skills.recentre_offset_m") && e.contains("(0, 0.1]"),
+        "{e}"
+    );
+    let mut s = spec("tomato_soup_can", WeightClass::Light, 1);
+    s.runtime.skills.max_recentres = 11;
+    let e = refused(s);
+    assert!(
+        e.contains("runtime.skills.max_recentres") && e.contains("[0, 10]"),
+        "{e}"
+    );
     // A skill guard at or above its safety limit would leave the safety
     // layer to stop every hard press.
     let mut s = spec("tomato_soup_can", WeightClass::Light, 1);

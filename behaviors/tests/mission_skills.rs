@@ -332,6 +332,9 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
     assert!(WindowingConfig::default().count(frames) >= 1);
     assert!(squeeze.trajectory().hand_mask().iter().all(|m| *m));
     assert_eq!(squeeze.trajectory().hands(), vec![Hand::Left, Hand::Right]);
+    // The box's face is as wide as the palms: nothing to re-centre on.
+    let obs = robot.observe().unwrap();
+    assert!(!squeeze.recentre(&obs), "{:?}", squeeze.recentres());
     // Holding on, both palms press the box, gently: around the 0.3 N
     // threshold, far below the limit (ground truth, averaged over 0.5 s).
     let mut pressed = PerHand::new(0.0, 0.0);
@@ -371,6 +374,108 @@ fn a_verification_squeeze_touches_a_box_with_both_palms_and_records_both_hands()
         robot.ground_truth().objects[0].pose.translation.vector - Vector3::new(0.3, 0.0, 0.05);
     assert!(moved.xy().norm() < 0.02, "box moved {moved:?}");
     let _ = EePose::identity();
+}
+
+/// Squeezes a medium tomato soup can (6.6 cm across) standing at (0.3, 0)
+/// with both palms closing along y, their middles `off_m` along x from the
+/// can's axis; returns the finished squeeze and the robot.
+fn squeeze_can_off_centre(off_m: f64, skills: &SkillsConfig) -> (VerificationSqueeze, SimRobot) {
+    let config = SimConfig::with_seed(21);
+    let catalogue = Catalogue::load(&configs().join("objects.toml")).unwrap();
+    let scene = Scene::parse(
+        "[[object]]\nname = \"tomato_soup_can\"\nweight = \"medium\"\nposition_m = [0.3, 0.0]\n",
+        "can.toml",
+        &catalogue,
+        config.scene_area(),
+    )
+    .unwrap();
+    let mut robot = SimRobot::new(config, &scene).unwrap();
+    let control = ControlConfig::default();
+    let gap = 0.033 + 0.015 + skills.pre_touch_gap_m;
+    let (left_q, right_q) = palms_facing_each_other();
+    let x = 0.3 + off_m;
+    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(x, y, 0.065), q);
+    let obs = robot.observe().unwrap();
+    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
+    let paths = PerHand::new(
+        vec![at(gap + 0.05, left_q), at(gap, left_q)],
+        vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
+    );
+    let mut squeeze = VerificationSqueeze::new(
+        paths,
+        PerHand::new(-Vector3::y(), Vector3::y()),
+        &control.grasp_closing,
+        skills,
+        start,
+    )
+    .unwrap()
+    .with_centre(Point3::new(x, 0.0, 0.065), 0.015);
+    let (mut used, _) = run_squeeze(&mut robot, &mut squeeze, 40.0);
+    // Recorded and holding; the mission asks for the re-centring once the
+    // verification named the target.
+    assert_eq!(squeeze.status(), &SkillStatus::Succeeded);
+    let obs = robot.observe().unwrap();
+    if squeeze.recentre(&obs) {
+        assert_eq!(squeeze.status(), &SkillStatus::Running);
+        used += run_squeeze(&mut robot, &mut squeeze, 40.0).0;
+    }
+    assert!(!squeeze.recentre(&obs), "only once");
+    eprintln!(
+        "squeeze {off_m} m off the can: {:?} after {used:.2} s, re-centred {:?}",
+        squeeze.status(),
+        squeeze.recentres()
+    );
+    (squeeze, robot)
+}
+
+#[test]
+fn a_squeeze_that_feels_the_can_off_its_palms_middle_moves_across_and_closes_again() {
+    // 4 cm off: the can (3.3 cm radius) touches the 8 cm wide palms at
+    // their edges.
+    let skills = SkillsConfig::default();
+    let (squeeze, mut robot) = squeeze_can_off_centre(0.04, &skills);
+    assert_eq!(squeeze.status(), &SkillStatus::Succeeded);
+    // Across the palms is +x (up crossed with the left hand's -y); both
+    // palms felt the can toward -x. The palm's outer cell rows are 2.6 cm
+    // from its middle, so a can 4 cm off reads about that: the first
+    // re-centring moves the hands part of the way, the second the rest.
+    let recentres = squeeze.recentres();
+    assert_eq!(recentres.len(), 2, "{recentres:?}");
+    for r in recentres {
+        assert!((r.across - Vector3::x()).norm() < 1e-9, "{:?}", r.across);
+        assert!(r.palm_offsets_m.iter().all(|o| *o < 0.0), "{r:?}");
+        assert!(r.shift_m.y.abs() < 1e-9 && r.shift_m.z.abs() < 1e-9);
+    }
+    let shift_m: f64 = recentres.iter().map(|r| r.shift_m.x).sum();
+    assert!((shift_m + 0.04).abs() < 0.012, "moved {shift_m} m");
+    // The classification's frames are the first closing's, both hands.
+    assert!(WindowingConfig::default().count(squeeze.trajectory().frames().len()) >= 1);
+    assert!(squeeze.trajectory().hand_mask().iter().all(|m| *m));
+    // Both palms now hold the can near their middles.
+    let obs = robot.observe().unwrap();
+    let can = robot.ground_truth().objects[0].pose.translation.vector;
+    for hand in Hand::BOTH {
+        let across = obs.hands[hand].pose.position_m.x - can.x;
+        assert!(
+            across.abs() < 0.012,
+            "{hand:?} {across} m across from the can"
+        );
+    }
+    // Never with max_recentres 0 (the paper's squeeze): the hands stay off.
+    let paper = SkillsConfig {
+        max_recentres: 0,
+        ..SkillsConfig::default()
+    };
+    let (squeeze, mut robot) = squeeze_can_off_centre(0.04, &paper);
+    assert_eq!(squeeze.status(), &SkillStatus::Succeeded);
+    assert!(squeeze.recentres().is_empty());
+    let obs = robot.observe().unwrap();
+    let can = robot.ground_truth().objects[0].pose.translation.vector;
+    assert!(obs.hands.left.pose.position_m.x - can.x > 0.025);
+    // Nor for a can the palms already hold within the offset.
+    let (squeeze, _) = squeeze_can_off_centre(0.005, &skills);
+    assert_eq!(squeeze.status(), &SkillStatus::Succeeded);
+    assert!(squeeze.recentres().is_empty(), "{:?}", squeeze.recentres());
 }
 
 /// Squeezes the 8 cm box of `mass_kg` at (0.3, 0) between both palms, then

@@ -108,6 +108,30 @@ pub struct SkillsConfig {
     /// mission); a blocked hand's reading rose 30 N in 0.5 s before a
     /// fingertip cell read 31 N in one frame.
     pub sweep_block_force_n: f64,
+    /// A verification squeeze whose two palms feel the object, on average,
+    /// farther than this across the palm from its middle (horizontally,
+    /// perpendicular to the closing direction) opens, moves both hands that
+    /// far across and closes again, m: the palm is 8 cm wide, and a 6.6 cm
+    /// can held 4.8 cm off its middle sits on its edge and slips out when
+    /// lifted (not in paper 003).
+    pub recentre_offset_m: f64,
+    /// At most this many such re-centrings per squeeze (0: never, the
+    /// paper's squeeze). The palm's outer cell rows lie 2.6 cm from its
+    /// middle, so an object touching it farther out reads about that:
+    /// the second re-centring moves the rest of the way.
+    pub max_recentres: u32,
+    /// How far both hands open before moving across to re-centre, m: more
+    /// than an object's radius (the 3.3 cm can), so that a palm whose edge
+    /// touched something standing beside the hand clears it going across.
+    pub recentre_open_m: f64,
+    /// A hand that a re-centring brought back in, standing still, whose
+    /// wrist force in the table plane is this far from what it read free
+    /// before the closing presses something beside or behind it, N: both
+    /// hands go back in where they were. The hand box's edges carry few
+    /// cells: a right hand moved 1 cm across pressed a heavy sugar box at
+    /// 2.7 N (truth) with no cell past 1 N; its wrist read 1.10 N off, the
+    /// free left one 0.09 N.
+    pub recentre_block_force_n: f64,
 }
 
 impl Default for SkillsConfig {
@@ -141,6 +165,10 @@ impl Default for SkillsConfig {
             target_load_tolerance_n: 0.1,
             target_load_tolerance_share: 0.15,
             sweep_block_force_n: 8.0,
+            recentre_offset_m: 0.01,
+            max_recentres: 2,
+            recentre_open_m: 0.05,
+            recentre_block_force_n: 0.7,
         }
     }
 }
@@ -187,6 +215,9 @@ impl SkillsConfig {
                 100.0,
             ),
             ("sweep_block_force_n", self.sweep_block_force_n, 1000.0),
+            ("recentre_offset_m", self.recentre_offset_m, 0.1),
+            ("recentre_open_m", self.recentre_open_m, 0.2),
+            ("recentre_block_force_n", self.recentre_block_force_n, 100.0),
         ];
         for (name, v, max) in positive {
             if !(v.is_finite() && v > 0.0 && v <= max) {
@@ -217,6 +248,13 @@ impl SkillsConfig {
                     format!("in [0, {max}]"),
                 ));
             }
+        }
+        if self.max_recentres > 10 {
+            return Err(MissionError::config(
+                "runtime.skills.max_recentres",
+                self.max_recentres,
+                "in [0, 10]",
+            ));
         }
         Ok(())
     }

@@ -3,6 +3,21 @@
 //! feels the 0.3 N contact threshold, and record both hands' frames for
 //! the verification classification. The grip is then held at the
 //! threshold force until the next skill takes over or a stop.
+//!
+//! Handsight's addition (not in paper 003): tactile re-centring. The grasp
+//! was planned from a cloud felt from one side, and its centre can be off
+//! across the palms by more than a palm's half width. While recording, the
+//! palms' pressed cells (less their free readings) show where the object
+//! touches each palm; when both palms feel it off to the same side and, on
+//! average, more than `recentre_offset_m` across from their middles, both
+//! hands open, move across by that much, come back in and close again
+//! (`max_recentres` times at most). A hand that presses something on the
+//! way (its cells off the palm, or its wrist once standing still) sends
+//! both back in where they were, and the squeeze re-centres no more. The
+//! squeeze first succeeds with its recording, for the classification; it
+//! re-centres only when asked ([`VerificationSqueeze::recentre`]: the
+//! mission does once the verification has named the target, before the
+//! grasp).
 
 use handsight_control::{ClosingPhase, GraspClosing, GraspClosingConfig};
 use handsight_perception::RepresentationConfig;
@@ -20,6 +35,7 @@ enum Phase {
     Approaching,
     Closing,
     Recording,
+    Recentring,
     Holding,
 }
 
@@ -48,6 +64,52 @@ pub struct VerificationSqueeze {
     free_wrists_z: Vec<f64>,
     centre_check: Option<CentreCheck>,
     approach_touch: Option<ApproachTouch>,
+    closing: GraspClosingConfig,
+    /// How far each hand may open to re-centre, m.
+    open_limits_m: PerHand<f64>,
+    /// Per hand, the force-weighted sum of the palm's pressed cells' offsets
+    /// across the palm over the recording, and the sum of their weights.
+    palm_offsets: PerHand<(f64, f64)>,
+    recentres: Vec<Recentre>,
+    /// Whether [`Self::recentre`] was called.
+    recentre_asked: bool,
+    recentre_paths: Option<PerHand<PathFollower>>,
+    /// Each cell's force with the hands free, at rest a gap short of the
+    /// object (a cell's offset, some hundredths of a newton, is as much as
+    /// the squeeze's 0.3 N spread over a few cells).
+    cell_tare_n: PerHand<Vec<f64>>,
+    /// Each wrist's horizontal force (world) with the hands free, at rest
+    /// a gap short of the object before closing.
+    free_wrist_xy_n: PerHand<Vector3<f64>>,
+    /// How long both hands have stood still where a re-centring brought
+    /// them, s (`None` while they move).
+    recentre_settled_s: Option<f64>,
+    /// Where each hand goes back in to, unshifted, when a re-centring is
+    /// blocked.
+    recentre_home_m: PerHand<Vector3<f64>>,
+
+    /// Hands that touched something on the re-centring move (their skin
+    /// tare is kept).
+    recentre_touched: PerHand<bool>,
+}
+
+/// One re-centring of the squeeze (see the module).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Recentre {
+    /// Where the object touched each palm (left, right), m across the palm
+    /// from its middle along [`Recentre::across`] (force-weighted over the
+    /// recording).
+    pub palm_offsets_m: [f64; 2],
+    /// The horizontal unit vector across the palms (world): up crossed
+    /// with the left hand's closing direction.
+    pub across: Vector3<f64>,
+    /// How far both hands moved (world, m): the mean of the two offsets
+    /// along `across`.
+    pub shift_m: Vector3<f64>,
+    /// The hand that touched something opening or moving across, if one
+    /// did: both hands then went back in where they were and closed
+    /// again unshifted, and the squeeze re-centres no more.
+    pub blocked_by: Option<Hand>,
 }
 
 /// What a hand touched on its way to the grasp, before its last move in:
@@ -76,6 +138,36 @@ impl ApproachTouch {
     }
 }
 
+/// How long both hands stand still after a re-centring's moves before
+/// their wrists are read, s.
+const RECENTRE_SETTLE_S: f64 = 0.3;
+
+/// Each skin cell's total force, N, in the layout's order.
+fn cell_forces_n(hand: &handsight_robot::HandObservation) -> Vec<f64> {
+    hand.skin.cells.iter().map(|c| c.total_force_n()).collect()
+}
+
+/// A wrist's force in the table plane (world), N.
+fn wrist_xy_n(hand: &handsight_robot::HandObservation) -> Vector3<f64> {
+    let f = hand.pose.to_isometry().rotation * hand.wrist_wrench.force;
+    Vector3::new(f.x, f.y, 0.0)
+}
+
+/// Whether a hand's cells off the palm (its edges and back) press
+/// something: together past `approach_touch_force_n`, each counted past
+/// the skin deadband. An edge pressing a neighbour spreads over several
+/// cells: a heavy sugar box shoved at 2.7 N had no cell reach 1 N.
+fn off_palm_touch(hand: &handsight_robot::HandObservation, skills: &SkillsConfig) -> bool {
+    let off_palm_n: f64 = hand
+        .skin
+        .cells
+        .iter()
+        .filter(|c| c.valid && c.normal_in_hand().z < 0.9)
+        .map(|c| (c.total_force_n() - skills.skin_deadband_n).max(0.0))
+        .sum();
+    off_palm_n >= skills.approach_touch_force_n
+}
+
 /// A synthesised grasp's centre, which a closing hand's origin must not
 /// come nearer (along its closing direction) than `min_ahead_m`: a palm at
 /// the centre with the hands not both touching has closed on nothing there
@@ -102,6 +194,16 @@ impl VerificationSqueeze {
             left: GraspClosing::new(closing.clone(), directions.left)?,
             right: GraspClosing::new(closing.clone(), directions.right)?,
         };
+        // A re-centring opens no farther than the last move in came from
+        // (the approach the grasp was planned with is clear), plus the gap.
+        let open_limits_m = paths.clone().map(|_, p| {
+            let n = p.len();
+            let last_in_m = match (n.checked_sub(2).map(|i| &p[i]), p.last()) {
+                (Some(a), Some(b)) => (b.translation.vector - a.translation.vector).norm(),
+                _ => 0.0,
+            };
+            last_in_m + skills.pre_touch_gap_m
+        });
         let paths = paths.map(|_, p| PathFollower::new(p, skills.transit_speed_m_per_s));
         let longest_m = Hand::BOTH
             .into_iter()
@@ -124,6 +226,17 @@ impl VerificationSqueeze {
             free_wrists_z: Vec::new(),
             centre_check: None,
             approach_touch: None,
+            closing: closing.clone(),
+            open_limits_m,
+            palm_offsets: PerHand::new((0.0, 0.0), (0.0, 0.0)),
+            recentres: Vec::new(),
+            recentre_asked: false,
+            recentre_paths: None,
+            recentre_home_m: PerHand::new(Vector3::zeros(), Vector3::zeros()),
+            free_wrist_xy_n: PerHand::new(Vector3::zeros(), Vector3::zeros()),
+            cell_tare_n: PerHand::new(Vec::new(), Vec::new()),
+            recentre_settled_s: None,
+            recentre_touched: PerHand::new(false, false),
         })
     }
 
@@ -266,6 +379,8 @@ impl VerificationSqueeze {
                             representation,
                             self.skills.skin_deadband_n,
                         )?;
+                        self.free_wrist_xy_n[hand] = wrist_xy_n(&obs.hands[hand]);
+                        self.cell_tare_n[hand] = cell_forces_n(&obs.hands[hand]);
                     }
                     self.enter(Phase::Closing);
                 } else if self.phase_s > self.approach_timeout_s {
@@ -276,6 +391,7 @@ impl VerificationSqueeze {
                 }
                 Ok(out)
             }
+            Phase::Recentring => self.step_recentring(obs, dt_s, representation),
             Phase::Closing | Phase::Recording | Phase::Holding => {
                 let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
                 for hand in Hand::BOTH {
@@ -313,10 +429,29 @@ impl VerificationSqueeze {
                         )));
                     }
                     Phase::Recording => {
-                        self.trajectory.record(obs, representation)?;
+                        // The classification's frames are the first
+                        // closing's; after a re-centring the palms are only
+                        // felt again.
+                        if self.recentres.is_empty() {
+                            self.trajectory.record(obs, representation)?;
+                        }
+                        self.add_palm_offsets(obs);
                         if self.phase_s >= self.skills.verification_record_s {
-                            self.enter(Phase::Holding);
-                            self.status = SkillStatus::Succeeded;
+                            // The first recording ends the squeeze for its
+                            // classification; a re-centring ([`Self::recentre`])
+                            // measures again and goes on while it is off.
+                            let again = if self.recentres.is_empty() {
+                                None
+                            } else {
+                                self.recentre_shift()
+                            };
+                            match again {
+                                Some(recentre) => self.start_recentring(obs, recentre),
+                                None => {
+                                    self.enter(Phase::Holding);
+                                    self.status = SkillStatus::Succeeded;
+                                }
+                            }
                         }
                     }
                     _ => {}
@@ -344,6 +479,267 @@ impl VerificationSqueeze {
                 )
             })
         })
+    }
+
+    /// The horizontal unit vector across the palms: up crossed with the
+    /// left hand's closing direction (`None` for a vertical closing).
+    fn across(&self) -> Option<Vector3<f64>> {
+        Vector3::z()
+            .cross(&self.directions.left)
+            .try_normalize(1e-9)
+    }
+
+    /// Adds this frame's palm contacts to the recording's offsets: each
+    /// palm cell (normal within 25 degrees of the palm's) pressed past the
+    /// skin deadband, weighted by its force above it, at its offset across
+    /// the palm from the hand's origin.
+    fn add_palm_offsets(&mut self, obs: &Observation) {
+        let Some(across) = self.across() else {
+            return;
+        };
+        for hand in Hand::BOTH {
+            let h = &obs.hands[hand];
+            let pose = h.pose.to_isometry();
+            let tare = &self.cell_tare_n[hand];
+            for (k, c) in h.skin.cells.iter().enumerate().filter(|(_, c)| c.valid) {
+                let free_n = tare.get(k).copied().unwrap_or(0.0);
+                let w = c.total_force_n() - free_n - self.skills.skin_deadband_n;
+                if w <= 0.0 || c.normal_in_hand().z < 0.9 {
+                    continue;
+                }
+                let p = pose * Point3::from(c.pose_in_hand.translation.vector);
+                let offset = (p.coords - h.pose.position_m).dot(&across);
+                let (sum, weight) = &mut self.palm_offsets[hand];
+                *sum += w * offset;
+                *weight += w;
+            }
+        }
+    }
+
+    /// The re-centring the recording calls for, if any: both palms felt
+    /// the object off to the same side, by half `recentre_offset_m` each at
+    /// least and past it together, and re-centrings are left.
+    fn recentre_shift(&self) -> Option<Recentre> {
+        if self.recentres.len() >= self.skills.max_recentres as usize
+            || self.recentres.iter().any(|r| r.blocked_by.is_some())
+        {
+            return None;
+        }
+        let across = self.across()?;
+        let mean = |(sum, weight): (f64, f64)| (weight > 0.0).then(|| sum / weight);
+        let left = mean(self.palm_offsets.left)?;
+        let right = mean(self.palm_offsets.right)?;
+        // Both palms' cells together: a palm that the object touches
+        // beyond its outer cells feels little and counts little.
+        let (sum, weight) = (
+            self.palm_offsets.left.0 + self.palm_offsets.right.0,
+            self.palm_offsets.left.1 + self.palm_offsets.right.1,
+        );
+        let shift = sum / weight;
+        // Both palms must feel it off to the same side, each by half the
+        // offset at least: a face as wide as the palm presses it where the
+        // contact solver puts its corners (an 8 cm box read +1.7 cm on one
+        // palm and -1.3 cm on the other).
+        let half = self.skills.recentre_offset_m / 2.0;
+        let agree = left * right > 0.0 && left.abs().min(right.abs()) >= half;
+        (agree && shift.abs() > self.skills.recentre_offset_m).then(|| Recentre {
+            palm_offsets_m: [left, right],
+            across,
+            shift_m: across * shift,
+            blocked_by: None,
+        })
+    }
+
+    /// Opens both hands `recentre_open_m` back along their closing
+    /// directions (no farther than their last move in came from: the way
+    /// behind a hand may be blocked in clutter), moves them across by the
+    /// shift and back in to `pre_touch_gap_m` short of where their palms
+    /// touched.
+    fn start_recentring(&mut self, obs: &Observation, recentre: Recentre) {
+        let gap_m = self.skills.pre_touch_gap_m;
+        let speed = self.skills.transit_speed_m_per_s;
+        let paths = PerHand::new((), ()).map(|hand, ()| {
+            let pose = &obs.hands[hand].pose;
+            let n = self.directions[hand];
+            let open_m = self.skills.recentre_open_m.min(self.open_limits_m[hand]);
+            let at =
+                |p: Vector3<f64>| Isometry3::from_parts(Translation3::from(p), pose.orientation);
+            let open = pose.position_m - n * open_m;
+            let touch = pose.position_m + recentre.shift_m;
+            self.recentre_home_m[hand] = pose.position_m - n * gap_m;
+
+            PathFollower::new(
+                vec![at(open), at(open + recentre.shift_m), at(touch - n * gap_m)],
+                speed,
+            )
+        });
+        self.recentre_paths = Some(paths);
+        self.recentre_settled_s = None;
+        self.recentre_touched = PerHand::new(false, false);
+        self.recentres.push(recentre);
+        self.enter(Phase::Recentring);
+    }
+
+    /// One cycle of the re-centring move; once both hands are over, each
+    /// free hand's skin is tared again and the closing starts over (the
+    /// centre check moved with the hands, the recording cleared).
+    fn step_recentring(
+        &mut self,
+        obs: &Observation,
+        dt_s: f64,
+        representation: &RepresentationConfig,
+    ) -> Result<PerHand<HandCommand>, MissionError> {
+        if let Some((hand, why)) = Hand::BOTH
+            .into_iter()
+            .find_map(|h| guard_crossed(&obs.hands[h], &self.skills).map(|w| (h, w)))
+        {
+            return Ok(self.fail(format!(
+                "{} hand stopped while re-centring the grasp: {why}",
+                hand.name()
+            )));
+        }
+        let Some(paths) = self.recentre_paths.as_mut() else {
+            return Ok(self.fail("re-centring without a path".into()));
+        };
+        let going_home = self
+            .recentres
+            .last()
+            .is_some_and(|r| r.blocked_by.is_some());
+        let mut blocked = None;
+        let settled = self
+            .recentre_settled_s
+            .is_some_and(|t| t >= RECENTRE_SETTLE_S);
+        if !going_home && !settled && paths.left.is_done() && paths.right.is_done() {
+            // Over, both hands stand still a moment; a wrist whose force
+            // in the table plane is then `recentre_block_force_n` off what
+            // it read free before the closing presses something beside or
+            // behind its hand (the box's edges and wrist end carry few
+            // cells; while moving, the wrists read the hands' own drag).
+            let still_s = self.recentre_settled_s.unwrap_or(0.0) + dt_s;
+            self.recentre_settled_s = Some(still_s);
+            if still_s < RECENTRE_SETTLE_S {
+                return Ok(PerHand::new(
+                    HandCommand::Twist(Twist::zero()),
+                    HandCommand::Twist(Twist::zero()),
+                ));
+            }
+            blocked = Hand::BOTH.into_iter().find(|h| {
+                (wrist_xy_n(&obs.hands[*h]) - self.free_wrist_xy_n[*h]).norm()
+                    >= self.skills.recentre_block_force_n
+            });
+        }
+        for hand in Hand::BOTH {
+            let h = &obs.hands[hand];
+            if paths[hand].is_done() {
+                continue;
+            }
+            let off_palm = off_palm_touch(h, &self.skills);
+            if !off_palm && !touched(h, &self.skills) {
+                continue;
+            }
+            if going_home || paths[hand].reached() >= 2 && !off_palm {
+                // Going in, its palm met the object (or what stands before
+                // it); or going back where it was, it met anything: it
+                // closes from there.
+                paths[hand].finish();
+                self.recentre_touched[hand] = true;
+            } else {
+                // Opening, moving across, or going in with its edges or back
+                // pressing something beside or behind it.
+                blocked = Some(hand);
+            }
+        }
+        if let Some(hand) = blocked {
+            // Opening or moving across it met something beside or behind
+            // it: both go straight back in to where they were.
+            let speed = self.skills.transit_speed_m_per_s;
+            for h in Hand::BOTH {
+                let orientation = obs.hands[h].pose.orientation;
+                let home =
+                    Isometry3::from_parts(Translation3::from(self.recentre_home_m[h]), orientation);
+                paths[h] = PathFollower::new(vec![home], speed);
+            }
+            if let Some(r) = self.recentres.last_mut() {
+                r.blocked_by = Some(hand);
+            }
+            self.recentre_touched[hand] = true;
+        }
+        let mut out = PerHand::new(HandCommand::Hold, HandCommand::Hold);
+        for hand in Hand::BOTH {
+            out[hand] = HandCommand::Twist(paths[hand].step(&obs.hands[hand].pose, &self.skills));
+        }
+        let going_home = self
+            .recentres
+            .last()
+            .is_some_and(|r| r.blocked_by.is_some());
+        let settled = self
+            .recentre_settled_s
+            .is_some_and(|t| t >= RECENTRE_SETTLE_S);
+        if paths.left.is_done() && paths.right.is_done() && (going_home || settled) {
+            let shift = match self.recentres.last() {
+                Some(r) if r.blocked_by.is_none() => r.shift_m,
+                _ => Vector3::zeros(),
+            };
+            for hand in Hand::BOTH {
+                if !self.recentre_touched[hand] {
+                    self.tare[hand] = skin_tare(
+                        &obs.hands[hand],
+                        representation,
+                        self.skills.skin_deadband_n,
+                    )?;
+                    self.cell_tare_n[hand] = cell_forces_n(&obs.hands[hand]);
+                }
+                self.closers[hand] =
+                    GraspClosing::new(self.closing.clone(), self.directions[hand])?;
+            }
+            if let Some(check) = self.centre_check.as_mut() {
+                check.centre_m += shift;
+            }
+            self.palm_offsets = PerHand::new((0.0, 0.0), (0.0, 0.0));
+            self.recentre_paths = None;
+            self.enter(Phase::Closing);
+        } else if self.phase_s > self.recentre_timeout_s() {
+            return Ok(self.fail(format!(
+                "grasp re-centring not finished after {:.1} s",
+                self.recentre_timeout_s()
+            )));
+        }
+        Ok(out)
+    }
+
+    fn recentre_timeout_s(&self) -> f64 {
+        let shift_m = self.recentres.last().map_or(0.0, |r| r.shift_m.norm());
+        // Out, across, and back (or in) twice at worst.
+        let length_m = 2.0 * (self.skills.recentre_open_m + shift_m);
+        self.skills
+            .timeout_s(length_m / self.skills.transit_speed_m_per_s)
+    }
+
+    /// Re-centres the squeeze that has recorded and holds (see the module),
+    /// if the palms felt the object off their middles: the squeeze then
+    /// runs again ([`SkillStatus::Running`]) until it holds re-centred
+    /// (`Succeeded`) or fails. Only once per squeeze; `false` when it does
+    /// not re-centre (asked before, not holding, or the object in the
+    /// middle).
+    pub fn recentre(&mut self, obs: &Observation) -> bool {
+        if self.recentre_asked
+            || self.phase != Phase::Holding
+            || self.status != SkillStatus::Succeeded
+        {
+            return false;
+        }
+        self.recentre_asked = true;
+        let Some(recentre) = self.recentre_shift() else {
+            return false;
+        };
+        self.status = SkillStatus::Running;
+        self.start_recentring(obs, recentre);
+        true
+    }
+
+    /// The re-centrings made so far, oldest first.
+    pub fn recentres(&self) -> &[Recentre] {
+        &self.recentres
     }
 
     fn enter(&mut self, phase: Phase) {
@@ -408,6 +804,7 @@ impl VerificationSqueeze {
             Phase::Approaching => "approaching",
             Phase::Closing => "closing",
             Phase::Recording => "recording",
+            Phase::Recentring => "re-centring",
             Phase::Holding => "holding",
         }
     }

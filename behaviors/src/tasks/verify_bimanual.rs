@@ -10,7 +10,7 @@ use nalgebra::Point3;
 use crate::mission::{
     on_hand, BimanualKind, BimanualTask, ContactState, GraspStart, MissionHandle, MissionWorld,
 };
-use crate::skills::VerificationSqueeze;
+use crate::skills::{SkillStatus, VerificationSqueeze};
 use crate::tree::leaves::StatefulAction;
 use crate::tree::{NodeError, NodeStatus, PortSpec, TickCtx};
 
@@ -176,6 +176,43 @@ fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStat
     Ok(NodeStatus::Running)
 }
 
+/// Notes the squeeze's re-centrings (it has ended) and counts each as a
+/// grasp started at the centre it moved to.
+fn note_recentres(w: &mut MissionWorld, id: u32) {
+    let recentres = match &w.bimanual {
+        Some(BimanualTask {
+            kind: BimanualKind::Squeeze(s),
+            ..
+        }) => s.recentres().to_vec(),
+        _ => return,
+    };
+    for r in recentres {
+        if let Some(hand) = r.blocked_by {
+            w.note(format!(
+                "verification of contact {id}: the palms felt it {:.3} m (left) and {:.3} m (right) across from their middles; re-centring by [{:.3}, {:.3}] stopped: the {} hand touched something on its way: closed again where it was",
+                r.palm_offsets_m[0], r.palm_offsets_m[1], r.shift_m.x, r.shift_m.y, hand.name()
+            ));
+            continue;
+        }
+        let planned = w
+            .contact(id)
+            .and_then(|c| c.grasp_centres_m.last().copied());
+        w.note(format!(
+            "verification of contact {id}: the palms felt it {:.3} m (left) and {:.3} m (right) across from their middles: re-centred the grasp by [{:.3}, {:.3}]",
+            r.palm_offsets_m[0], r.palm_offsets_m[1], r.shift_m.x, r.shift_m.y
+        ));
+        if let Some(centre) = planned.map(|p| p + r.shift_m) {
+            if let Some(c) = w.contact_mut(id) {
+                c.grasp_centres_m.push(centre);
+            }
+            w.grasps_started.push(GraspStart {
+                contact_id: id,
+                centre_m: [centre.x, centre.y, centre.z],
+            });
+        }
+    }
+}
+
 /// Synthesises an opposing two-hand grasp from the contact as it lies now
 /// (its last 300 contact points, mirrored through the estimated centre;
 /// its own marks, any mark centred within `same_object_radius_m` of it and
@@ -197,14 +234,16 @@ fn start_squeeze(w: &mut MissionWorld, id: u32, replans: u32) -> Result<NodeStat
 ///   the pushes', `ContactState::verified_belief`) with an object
 ///   confidence of at least `threshold` (`runtime.verification_threshold`,
 ///   0.8: an object is lifted only on confident evidence);
-///   the hands keep squeezing at the threshold force (grip held) for the
-///   grasp that follows.
+///   the squeeze first re-centres if its palms felt the object off their
+///   middles ([`VerificationSqueeze::recentre`]; each re-centring is
+///   noted and counted as a grasp started), and the hands keep squeezing
+///   at the threshold force (grip held) for the grasp that follows.
 /// - FAILURE: verification names something else, or the target below
 ///   `threshold` (the contact then stays undecided, `IsUndecided`), no
 ///   feasible grasp, or the squeeze failed (timeout, no contact, a touch on
-///   the way past the re-plans); the grip
+///   the way past the re-plans, or the re-centring failed); the grip
 ///   is released to a stop: both hands hold still where they are.
-/// - RUNNING: approaching, closing or recording.
+/// - RUNNING: approaching, closing, recording or re-centring.
 /// - halted: both hands stop where they are (grip neither tightened nor
 ///   opened).
 ///
@@ -305,15 +344,36 @@ impl StatefulAction for VerifyBimanual {
                 }
             }
             Some(Ok(())) => {
-                let verified = w.verification_names_target(id, threshold);
-                if !verified {
+                if !w.verification_names_target(id, threshold) {
                     w.bimanual = None;
+                    return Ok(NodeStatus::Failure);
                 }
-                Ok(if verified {
-                    NodeStatus::Success
-                } else {
-                    NodeStatus::Failure
-                })
+                // Named the target: before the grasp, the squeeze
+                // re-centres if its palms felt the object off their middles.
+                let world = &mut *w;
+                let status = match world.bimanual.as_mut() {
+                    Some(BimanualTask {
+                        kind: BimanualKind::Squeeze(s),
+                        ..
+                    }) => {
+                        s.recentre(&world.observation);
+                        s.status().clone()
+                    }
+                    _ => return Err(NodeError::new("VerifyBimanual: the squeeze vanished")),
+                };
+                match status {
+                    SkillStatus::Running => Ok(NodeStatus::Running),
+                    SkillStatus::Succeeded => {
+                        note_recentres(&mut w, id);
+                        Ok(NodeStatus::Success)
+                    }
+                    SkillStatus::Failed(why) => {
+                        note_recentres(&mut w, id);
+                        w.note(format!("verification of contact {id}: {why}"));
+                        w.bimanual = None;
+                        Ok(NodeStatus::Failure)
+                    }
+                }
             }
         }
     }
