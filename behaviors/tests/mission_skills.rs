@@ -285,6 +285,36 @@ fn a_squeeze_with_nothing_between_the_palms_stops_before_the_hands_press_each_ot
     assert!(peak_n < skills.approach_touch_force_n, "peak {peak_n} N");
 }
 
+/// A squeeze with both palms at x = `x_m`, 6.5 cm up, coming in along y
+/// (the left from +y) to a gap short of an object `half_width_m` wide
+/// either side of y = 0, its centre check there.
+fn squeeze_along_y(
+    robot: &mut SimRobot,
+    x_m: f64,
+    half_width_m: f64,
+    skills: &SkillsConfig,
+) -> VerificationSqueeze {
+    let control = ControlConfig::default();
+    let gap = half_width_m + 0.015 + skills.pre_touch_gap_m;
+    let (left_q, right_q) = palms_facing_each_other();
+    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(x_m, y, 0.065), q);
+    let obs = robot.observe().unwrap();
+    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
+    let paths = PerHand::new(
+        vec![at(gap + 0.05, left_q), at(gap, left_q)],
+        vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
+    );
+    VerificationSqueeze::new(
+        paths,
+        PerHand::new(-Vector3::y(), Vector3::y()),
+        &control.grasp_closing,
+        skills,
+        start,
+    )
+    .unwrap()
+    .with_centre(Point3::new(x_m, 0.0, 0.065), 0.015)
+}
+
 /// Squeezes an 8 cm wide box of `mass_kg` at (0.3, 0) between both palms,
 /// closing along -y (left) and +y (right); the squeeze has succeeded.
 /// Returns the robot, the squeeze (still holding) and the time it took.
@@ -294,26 +324,8 @@ fn squeezed_box(mass_kg: f64) -> (SimRobot, VerificationSqueeze, f64) {
     let scene = box_at_x_0_3(WeightClass::Medium, mass_kg, 2.0 * half_width, 0.5);
     let mut robot = SimRobot::new(config, &scene).unwrap();
     let skills = SkillsConfig::default();
-    let control = ControlConfig::default();
-    let gap = half_width + 0.015 + skills.pre_touch_gap_m;
-    let (left_q, right_q) = palms_facing_each_other();
-    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(0.3, y, 0.065), q);
-    let obs = robot.observe().unwrap();
-    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
-    let paths = PerHand::new(
-        vec![at(gap + 0.05, left_q), at(gap, left_q)],
-        vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
-    );
     // The box is where the grasp's centre is: the centre check never fires.
-    let mut squeeze = VerificationSqueeze::new(
-        paths,
-        PerHand::new(-Vector3::y(), Vector3::y()),
-        &control.grasp_closing,
-        &skills,
-        start,
-    )
-    .unwrap()
-    .with_centre(Point3::new(0.3, 0.0, 0.065), 0.015);
+    let mut squeeze = squeeze_along_y(&mut robot, 0.3, half_width, &skills);
     let (used, _) = run_squeeze(&mut robot, &mut squeeze, 30.0);
     assert_eq!(squeeze.status(), &SkillStatus::Succeeded, "after {used} s");
     (robot, squeeze, used)
@@ -390,26 +402,7 @@ fn squeeze_can_off_centre(off_m: f64, skills: &SkillsConfig) -> (VerificationSqu
     )
     .unwrap();
     let mut robot = SimRobot::new(config, &scene).unwrap();
-    let control = ControlConfig::default();
-    let gap = 0.033 + 0.015 + skills.pre_touch_gap_m;
-    let (left_q, right_q) = palms_facing_each_other();
-    let x = 0.3 + off_m;
-    let at = |y: f64, q| Isometry3::from_parts(Translation3::new(x, y, 0.065), q);
-    let obs = robot.observe().unwrap();
-    let start = PerHand::new(obs.hands.left.pose, obs.hands.right.pose);
-    let paths = PerHand::new(
-        vec![at(gap + 0.05, left_q), at(gap, left_q)],
-        vec![at(-gap - 0.05, right_q), at(-gap, right_q)],
-    );
-    let mut squeeze = VerificationSqueeze::new(
-        paths,
-        PerHand::new(-Vector3::y(), Vector3::y()),
-        &control.grasp_closing,
-        skills,
-        start,
-    )
-    .unwrap()
-    .with_centre(Point3::new(x, 0.0, 0.065), 0.015);
+    let mut squeeze = squeeze_along_y(&mut robot, 0.3 + off_m, 0.033, skills);
     let (mut used, _) = run_squeeze(&mut robot, &mut squeeze, 40.0);
     // Recorded and holding; the mission asks for the re-centring once the
     // verification named the target.

@@ -138,6 +138,18 @@ impl ApproachTouch {
     }
 }
 
+/// Whether the last of `recentres` (the one under way) was blocked: the
+/// hands go back in where they were.
+fn last_blocked(recentres: &[Recentre]) -> bool {
+    recentres.last().is_some_and(|r| r.blocked_by.is_some())
+}
+
+/// Whether the hands have stood still `still_s` long enough where a
+/// re-centring brought them.
+fn settled(still_s: Option<f64>) -> bool {
+    still_s.is_some_and(|t| t >= RECENTRE_SETTLE_S)
+}
+
 /// How long both hands stand still after a re-centring's moves before
 /// their wrists are read, s.
 const RECENTRE_SETTLE_S: f64 = 0.3;
@@ -521,7 +533,7 @@ impl VerificationSqueeze {
     /// least and past it together, and re-centrings are left.
     fn recentre_shift(&self) -> Option<Recentre> {
         if self.recentres.len() >= self.skills.max_recentres as usize
-            || self.recentres.iter().any(|r| r.blocked_by.is_some())
+            || last_blocked(&self.recentres)
         {
             return None;
         }
@@ -580,9 +592,9 @@ impl VerificationSqueeze {
         self.enter(Phase::Recentring);
     }
 
-    /// One cycle of the re-centring move; once both hands are over, each
-    /// free hand's skin is tared again and the closing starts over (the
-    /// centre check moved with the hands, the recording cleared).
+    /// One cycle of the re-centring move; once both hands are over (and
+    /// have stood still), each free hand's skin is tared again and the
+    /// closing starts over, the centre check moved with the hands.
     fn step_recentring(
         &mut self,
         obs: &Observation,
@@ -601,15 +613,13 @@ impl VerificationSqueeze {
         let Some(paths) = self.recentre_paths.as_mut() else {
             return Ok(self.fail("re-centring without a path".into()));
         };
-        let going_home = self
-            .recentres
-            .last()
-            .is_some_and(|r| r.blocked_by.is_some());
+        let going_home = last_blocked(&self.recentres);
         let mut blocked = None;
-        let settled = self
-            .recentre_settled_s
-            .is_some_and(|t| t >= RECENTRE_SETTLE_S);
-        if !going_home && !settled && paths.left.is_done() && paths.right.is_done() {
+        if !going_home
+            && !settled(self.recentre_settled_s)
+            && paths.left.is_done()
+            && paths.right.is_done()
+        {
             // Over, both hands stand still a moment; a wrist whose force
             // in the table plane is then `recentre_block_force_n` off what
             // it read free before the closing presses something beside or
@@ -650,8 +660,8 @@ impl VerificationSqueeze {
             }
         }
         if let Some(hand) = blocked {
-            // Opening or moving across it met something beside or behind
-            // it: both go straight back in to where they were.
+            // A hand met something beside or behind it: both go straight
+            // back in to where they were.
             let speed = self.skills.transit_speed_m_per_s;
             for h in Hand::BOTH {
                 let orientation = obs.hands[h].pose.orientation;
@@ -668,14 +678,10 @@ impl VerificationSqueeze {
         for hand in Hand::BOTH {
             out[hand] = HandCommand::Twist(paths[hand].step(&obs.hands[hand].pose, &self.skills));
         }
-        let going_home = self
-            .recentres
-            .last()
-            .is_some_and(|r| r.blocked_by.is_some());
-        let settled = self
-            .recentre_settled_s
-            .is_some_and(|t| t >= RECENTRE_SETTLE_S);
-        if paths.left.is_done() && paths.right.is_done() && (going_home || settled) {
+        if paths.left.is_done()
+            && paths.right.is_done()
+            && (last_blocked(&self.recentres) || settled(self.recentre_settled_s))
+        {
             let shift = match self.recentres.last() {
                 Some(r) if r.blocked_by.is_none() => r.shift_m,
                 _ => Vector3::zeros(),
