@@ -6,6 +6,7 @@
 mod force_guard;
 mod grasp_lift;
 mod hand_frames;
+mod palm_contact;
 mod path_following;
 mod pose_tracking;
 mod push;
@@ -20,6 +21,7 @@ pub use grasp_lift::{GraspLiftHold, LoadWindow};
 pub use hand_frames::{
     hand_measurement, palm_normal, planner_pose, robot_orientation, robot_pose, skin_tare,
 };
+pub use palm_contact::Recentre;
 pub use path_following::PathFollower;
 pub use pose_tracking::{distance_m, move_through, track_pose};
 pub use push::PushSkill;

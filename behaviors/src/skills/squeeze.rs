@@ -27,6 +27,7 @@ use nalgebra::{Isometry3, Point3, Translation3, Vector3};
 
 use super::force_guard::{guard_crossed, max_cell_force_n, touched};
 use super::hand_frames::{hand_measurement, robot_orientation, skin_tare, wrists_world_z_n};
+use super::palm_contact::{cell_forces_n, off_palm_touch, wrist_xy_n, PalmOffsets, Recentre};
 use super::{PathFollower, SkillStatus, SkillsConfig, Trajectory};
 use crate::mission::MissionError;
 
@@ -67,9 +68,8 @@ pub struct VerificationSqueeze {
     closing: GraspClosingConfig,
     /// How far each hand may open to re-centre, m.
     open_limits_m: PerHand<f64>,
-    /// Per hand, the force-weighted sum of the palm's pressed cells' offsets
-    /// across the palm over the recording, and the sum of their weights.
-    palm_offsets: PerHand<(f64, f64)>,
+    /// Where the object touched the palms over the recording.
+    palm_offsets: PalmOffsets,
     recentres: Vec<Recentre>,
     /// Whether [`Self::recentre`] was called.
     recentre_asked: bool,
@@ -91,25 +91,6 @@ pub struct VerificationSqueeze {
     /// Hands that touched something on the re-centring move (their skin
     /// tare is kept).
     recentre_touched: PerHand<bool>,
-}
-
-/// One re-centring of the squeeze (see the module).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Recentre {
-    /// Where the object touched each palm (left, right), m across the palm
-    /// from its middle along [`Recentre::across`] (force-weighted over the
-    /// recording).
-    pub palm_offsets_m: [f64; 2],
-    /// The horizontal unit vector across the palms (world): up crossed
-    /// with the left hand's closing direction.
-    pub across: Vector3<f64>,
-    /// How far both hands moved (world, m): the mean of the two offsets
-    /// along `across`.
-    pub shift_m: Vector3<f64>,
-    /// The hand that touched something opening or moving across, if one
-    /// did: both hands then went back in where they were and closed
-    /// again unshifted, and the squeeze re-centres no more.
-    pub blocked_by: Option<Hand>,
 }
 
 /// What a hand touched on its way to the grasp, before its last move in:
@@ -154,30 +135,11 @@ fn settled(still_s: Option<f64>) -> bool {
 /// their wrists are read, s.
 const RECENTRE_SETTLE_S: f64 = 0.3;
 
-/// Each skin cell's total force, N, in the layout's order.
-fn cell_forces_n(hand: &handsight_robot::HandObservation) -> Vec<f64> {
-    hand.skin.cells.iter().map(|c| c.total_force_n()).collect()
-}
-
-/// A wrist's force in the table plane (world), N.
-fn wrist_xy_n(hand: &handsight_robot::HandObservation) -> Vector3<f64> {
-    let f = hand.pose.to_isometry().rotation * hand.wrist_wrench.force;
-    Vector3::new(f.x, f.y, 0.0)
-}
-
-/// Whether a hand's cells off the palm (its edges and back) press
-/// something: together past `approach_touch_force_n`, each counted past
-/// the skin deadband. An edge pressing a neighbour spreads over several
-/// cells: a heavy sugar box shoved at 2.7 N had no cell reach 1 N.
-fn off_palm_touch(hand: &handsight_robot::HandObservation, skills: &SkillsConfig) -> bool {
-    let off_palm_n: f64 = hand
-        .skin
-        .cells
-        .iter()
-        .filter(|c| c.valid && c.normal_in_hand().z < 0.9)
-        .map(|c| (c.total_force_n() - skills.skin_deadband_n).max(0.0))
-        .sum();
-    off_palm_n >= skills.approach_touch_force_n
+/// The first hand (left, then right) past the skills' guard forces, and why.
+fn guard_crossed_by(obs: &Observation, skills: &SkillsConfig) -> Option<(Hand, String)> {
+    Hand::BOTH
+        .into_iter()
+        .find_map(|h| guard_crossed(&obs.hands[h], skills).map(|why| (h, why)))
 }
 
 /// A synthesised grasp's centre, which a closing hand's origin must not
@@ -240,7 +202,7 @@ impl VerificationSqueeze {
             approach_touch: None,
             closing: closing.clone(),
             open_limits_m,
-            palm_offsets: PerHand::new((0.0, 0.0), (0.0, 0.0)),
+            palm_offsets: PalmOffsets::default(),
             recentres: Vec::new(),
             recentre_asked: false,
             recentre_paths: None,
@@ -337,10 +299,7 @@ impl VerificationSqueeze {
                 // wrist end and the box's edges carry no cells, and the
                 // first move up is not checked for touches) stops both
                 // hands before the safety limits end the mission.
-                if let Some((hand, why)) = Hand::BOTH
-                    .into_iter()
-                    .find_map(|h| guard_crossed(&obs.hands[h], &self.skills).map(|w| (h, w)))
-                {
+                if let Some((hand, why)) = guard_crossed_by(obs, &self.skills) {
                     return Ok(self.fail(format!(
                         "{} hand stopped on its way to the grasp: {why}",
                         hand.name()
@@ -386,13 +345,8 @@ impl VerificationSqueeze {
                 if self.paths.left.is_done() && self.paths.right.is_done() {
                     // Free hands, a gap short of the object: tare the skin.
                     for hand in Hand::BOTH {
-                        self.tare[hand] = skin_tare(
-                            &obs.hands[hand],
-                            representation,
-                            self.skills.skin_deadband_n,
-                        )?;
+                        self.tare_free_hand(hand, obs, representation)?;
                         self.free_wrist_xy_n[hand] = wrist_xy_n(&obs.hands[hand]);
-                        self.cell_tare_n[hand] = cell_forces_n(&obs.hands[hand]);
                     }
                     self.enter(Phase::Closing);
                 } else if self.phase_s > self.approach_timeout_s {
@@ -418,10 +372,7 @@ impl VerificationSqueeze {
                     self.contact_force_n[hand] = step.contact_force_n;
                     out[hand] = HandCommand::Twist(step.twist);
                 }
-                if let Some(why) = Hand::BOTH
-                    .into_iter()
-                    .find_map(|h| guard_crossed(&obs.hands[h], &self.skills))
-                {
+                if let Some((_, why)) = guard_crossed_by(obs, &self.skills) {
                     return Ok(self.fail(format!("squeeze stopped: {why}")));
                 }
                 let touching = Hand::BOTH
@@ -493,6 +444,20 @@ impl VerificationSqueeze {
         })
     }
 
+    /// Tares `hand`'s skin, free a gap short of the object: its wrench
+    /// (for the closing) and each cell's force (for the palm offsets).
+    fn tare_free_hand(
+        &mut self,
+        hand: Hand,
+        obs: &Observation,
+        representation: &RepresentationConfig,
+    ) -> Result<(), MissionError> {
+        let h = &obs.hands[hand];
+        self.tare[hand] = skin_tare(h, representation, self.skills.skin_deadband_n)?;
+        self.cell_tare_n[hand] = cell_forces_n(h);
+        Ok(())
+    }
+
     /// The horizontal unit vector across the palms: up crossed with the
     /// left hand's closing direction (`None` for a vertical closing).
     fn across(&self) -> Option<Vector3<f64>> {
@@ -501,65 +466,25 @@ impl VerificationSqueeze {
             .try_normalize(1e-9)
     }
 
-    /// Adds this frame's palm contacts to the recording's offsets: each
-    /// palm cell (normal within 25 degrees of the palm's) pressed past the
-    /// skin deadband, weighted by its force above it, at its offset across
-    /// the palm from the hand's origin.
+    /// Adds this frame's palm contacts to the recording's offsets.
     fn add_palm_offsets(&mut self, obs: &Observation) {
-        let Some(across) = self.across() else {
-            return;
-        };
-        for hand in Hand::BOTH {
-            let h = &obs.hands[hand];
-            let pose = h.pose.to_isometry();
-            let tare = &self.cell_tare_n[hand];
-            for (k, c) in h.skin.cells.iter().enumerate().filter(|(_, c)| c.valid) {
-                let free_n = tare.get(k).copied().unwrap_or(0.0);
-                let w = c.total_force_n() - free_n - self.skills.skin_deadband_n;
-                if w <= 0.0 || c.normal_in_hand().z < 0.9 {
-                    continue;
-                }
-                let p = pose * Point3::from(c.pose_in_hand.translation.vector);
-                let offset = (p.coords - h.pose.position_m).dot(&across);
-                let (sum, weight) = &mut self.palm_offsets[hand];
-                *sum += w * offset;
-                *weight += w;
-            }
+        if let Some(across) = self.across() {
+            let deadband_n = self.skills.skin_deadband_n;
+            self.palm_offsets
+                .add(obs, across, &self.cell_tare_n, deadband_n);
         }
     }
 
-    /// The re-centring the recording calls for, if any: both palms felt
-    /// the object off to the same side, by half `recentre_offset_m` each at
-    /// least and past it together, and re-centrings are left.
+    /// The re-centring the recording calls for, if any
+    /// ([`PalmOffsets::shift`]) and re-centrings are left.
     fn recentre_shift(&self) -> Option<Recentre> {
         if self.recentres.len() >= self.skills.max_recentres as usize
             || last_blocked(&self.recentres)
         {
             return None;
         }
-        let across = self.across()?;
-        let mean = |(sum, weight): (f64, f64)| (weight > 0.0).then(|| sum / weight);
-        let left = mean(self.palm_offsets.left)?;
-        let right = mean(self.palm_offsets.right)?;
-        // Both palms' cells together: a palm that the object touches
-        // beyond its outer cells feels little and counts little.
-        let (sum, weight) = (
-            self.palm_offsets.left.0 + self.palm_offsets.right.0,
-            self.palm_offsets.left.1 + self.palm_offsets.right.1,
-        );
-        let shift = sum / weight;
-        // Both palms must feel it off to the same side, each by half the
-        // offset at least: a face as wide as the palm presses it where the
-        // contact solver puts its corners (an 8 cm box read +1.7 cm on one
-        // palm and -1.3 cm on the other).
-        let half = self.skills.recentre_offset_m / 2.0;
-        let agree = left * right > 0.0 && left.abs().min(right.abs()) >= half;
-        (agree && shift.abs() > self.skills.recentre_offset_m).then(|| Recentre {
-            palm_offsets_m: [left, right],
-            across,
-            shift_m: across * shift,
-            blocked_by: None,
-        })
+        self.palm_offsets
+            .shift(self.across()?, self.skills.recentre_offset_m)
     }
 
     /// Opens both hands `recentre_open_m` back along their closing
@@ -601,10 +526,7 @@ impl VerificationSqueeze {
         dt_s: f64,
         representation: &RepresentationConfig,
     ) -> Result<PerHand<HandCommand>, MissionError> {
-        if let Some((hand, why)) = Hand::BOTH
-            .into_iter()
-            .find_map(|h| guard_crossed(&obs.hands[h], &self.skills).map(|w| (h, w)))
-        {
+        if let Some((hand, why)) = guard_crossed_by(obs, &self.skills) {
             return Ok(self.fail(format!(
                 "{} hand stopped while re-centring the grasp: {why}",
                 hand.name()
@@ -688,12 +610,7 @@ impl VerificationSqueeze {
             };
             for hand in Hand::BOTH {
                 if !self.recentre_touched[hand] {
-                    self.tare[hand] = skin_tare(
-                        &obs.hands[hand],
-                        representation,
-                        self.skills.skin_deadband_n,
-                    )?;
-                    self.cell_tare_n[hand] = cell_forces_n(&obs.hands[hand]);
+                    self.tare_free_hand(hand, obs, representation)?;
                 }
                 self.closers[hand] =
                     GraspClosing::new(self.closing.clone(), self.directions[hand])?;
@@ -701,7 +618,7 @@ impl VerificationSqueeze {
             if let Some(check) = self.centre_check.as_mut() {
                 check.centre_m += shift;
             }
-            self.palm_offsets = PerHand::new((0.0, 0.0), (0.0, 0.0));
+            self.palm_offsets = PalmOffsets::default();
             self.recentre_paths = None;
             self.enter(Phase::Closing);
         } else if self.phase_s > self.recentre_timeout_s() {
