@@ -22,6 +22,16 @@ pub struct CollisionRegion {
     pub object: Option<ObjectId>,
 }
 
+/// The componentwise lowest and highest of `points` (world, m): their
+/// axis-aligned box. For no points the lowest is +inf and the highest
+/// -inf.
+pub fn bounding_box(points: &[Point3<f64>]) -> [Point3<f64>; 2] {
+    let far = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    points
+        .iter()
+        .fold([far, -far], |[lo, hi], p| [lo.inf(p), hi.sup(p)])
+}
+
 impl CollisionRegion {
     /// Checks that every corner is finite and `min_m <= max_m`; `what`
     /// names the region in the error.

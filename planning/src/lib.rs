@@ -32,7 +32,7 @@ mod voxel_map;
 mod zigzag;
 
 pub use arm_region::{Arm, ArmRegion};
-pub use collision::{CollisionRegion, HandShape};
+pub use collision::{bounding_box, CollisionRegion, HandShape};
 pub use config::{GraspConfig, HandConfig, MapConfig, PlanningConfig, PushConfig, ZigzagConfig};
 pub use coverage::Coverage;
 pub use error::PlanningError;

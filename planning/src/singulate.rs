@@ -27,8 +27,8 @@
 use nalgebra::{Point3, UnitQuaternion, Vector3};
 
 use crate::{
-    synthesize_bimanual_grasp, Arm, BimanualGrasp, CollisionRegion, GraspSynthesis, HandShape,
-    PlanningConfig, PlanningError,
+    bounding_box, synthesize_bimanual_grasp, Arm, BimanualGrasp, CollisionRegion, GraspSynthesis,
+    HandShape, PlanningConfig, PlanningError,
 };
 
 /// Sides tried round the object (22.5 degrees apart).
@@ -182,13 +182,7 @@ pub fn plan_singulation(
     }
     let hand = HandShape::from_config(&cfg.hand);
     let g = &cfg.grasp;
-    let (lo, hi) = scene.cloud.iter().fold(
-        (
-            Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
-            Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
-        ),
-        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-    );
+    let [lo, hi] = bounding_box(scene.cloud);
     let centre = Point3::new(
         (lo.x + hi.x) / 2.0,
         (lo.y + hi.y) / 2.0,

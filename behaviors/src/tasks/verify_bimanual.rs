@@ -1,7 +1,9 @@
 //! `VerifyBimanual`: both hands grasp the candidate and classify it
 //! together (paper 003, III-B c).
 
-use handsight_planning::{synthesize_bimanual_grasp, CollisionRegion, GraspSynthesis};
+use handsight_planning::{
+    bounding_box, synthesize_bimanual_grasp, CollisionRegion, GraspSynthesis,
+};
 use handsight_robot::PerHand;
 
 use handsight_planning::{estimate_object_centre, PushConfig};
@@ -72,13 +74,7 @@ fn cloud_centre(cloud: &[Point3<f64>]) -> [f64; 3] {
 /// cells' positions (`points_m`, not empty) grown by `margin_m` in the
 /// table plane and upward, from the table.
 fn touched_region(points_m: &[Point3<f64>], table_z_m: f64, margin_m: f64) -> CollisionRegion {
-    let (lo, hi) = points_m.iter().fold(
-        (
-            Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY),
-            Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
-        ),
-        |(lo, hi), p| (lo.inf(p), hi.sup(p)),
-    );
+    let [lo, hi] = bounding_box(points_m);
     CollisionRegion {
         min_m: Point3::new(lo.x - margin_m, lo.y - margin_m, table_z_m),
         max_m: Point3::new(
